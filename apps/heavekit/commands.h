@@ -1,0 +1,22 @@
+#pragma once
+// Each subcommand lives in its own cmd_*.cpp: it declares its options on `root` and
+// returns the function that runs it. Runners return the exit status; they throw
+// std::invalid_argument for bad input (exit 2) and anything else for internal failure (1).
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace heavekit::cli {
+
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+Command add_variance_command(CLI::App& root);
+Command add_response_command(CLI::App& root);
+
+// Writes to stdout when path is empty or "-", else atomically to the file.
+void emit(const std::string& content, const std::string& path);
+
+}  // namespace heavekit::cli

@@ -1,0 +1,52 @@
+// heavekit: one program, one subcommand per cmd_*.cpp. Exit status: 0 success, 2 bad
+// usage or bad input, 1 internal failure.
+#include <iostream>
+#include <stdexcept>
+#include <vector>
+
+#include "commands.h"
+#include "io/atomic_file.h"
+
+namespace heavekit::cli {
+void emit(const std::string& content, const std::string& path) {
+  if (path.empty() || path == "-") {
+    std::cout << content << std::flush;
+  } else {
+    io::write_file_atomically(path, content);
+  }
+}
+}  // namespace heavekit::cli
+
+int main(int argc, char** argv) {
+  using namespace heavekit::cli;
+  CLI::App root{"heavekit: design, verify and ship adaptive heave filters (Richter et al., IFAC 2014)"};
+  root.set_version_flag("--version", std::string("heavekit ") + HEAVEKIT_VERSION);
+  root.require_subcommand(1);
+  const std::vector<Command> commands{add_variance_command(root), add_response_command(root)};
+  try {
+    root.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return root.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return root.exit(e);
+  } catch (const CLI::CallForVersion&) {
+    std::cout << "heavekit " << HEAVEKIT_VERSION << "\n";
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    root.exit(e);
+    return 2;
+  }
+  for (const Command& c : commands) {
+    if (!c.app->parsed()) continue;
+    try {
+      return c.run();
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "heavekit " << c.app->get_name() << ": error: " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "heavekit " << c.app->get_name() << ": internal error: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  return 2;
+}

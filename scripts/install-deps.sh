@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs the Debian packages heavekit builds with, only those missing.
+# Non-interactive; uses sudo only when not root. Safe to run repeatedly.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev libnlopt-dev libnlopt-cxx-dev coinor-libipopt-dev
+  libboost-dev libcli11-dev nlohmann-json3-dev catch2 libbenchmark-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "install-deps: installing ${missing[*]}"
+sudo_cmd=()
+[ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,27 @@
+# The runtime: header-only, standard library only. Never depends on the design side.
+add_library(heavekit_runtime INTERFACE)
+add_library(heavekit::runtime ALIAS heavekit_runtime)
+target_include_directories(heavekit_runtime INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/runtime/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_features(heavekit_runtime INTERFACE cxx_std_17)
+
+# The design side: transfer functions, variances, laws, optimization, sweep, codegen.
+add_library(heavekit_design STATIC
+  core/polynomial.cpp
+  core/transfer_function.cpp
+  core/state_space.cpp
+  variance/variance.cpp
+  variance/quadrature.cpp
+  variance/lyapunov.cpp
+  variance/impulse_ode.cpp
+  filters/families.cpp
+  io/parse.cpp
+  io/atomic_file.cpp
+)
+add_library(heavekit::design ALIAS heavekit_design)
+target_include_directories(heavekit_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(heavekit_design PUBLIC HEAVEKIT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(heavekit_design
+  PUBLIC Eigen3::Eigen Boost::headers
+  PRIVATE heavekit_warnings)

@@ -1,0 +1,20 @@
+include(Catch)
+
+add_library(heavekit_catch_main OBJECT catch_main.cpp)
+target_link_libraries(heavekit_catch_main PUBLIC Catch2::Catch2)
+
+# One executable per module; each registers its TEST_CASEs with CTest.
+function(heavekit_test name)
+  add_executable(${name} ${name}.cpp $<TARGET_OBJECTS:heavekit_catch_main>)
+  target_link_libraries(${name} PRIVATE heavekit_design Catch2::Catch2 nlohmann_json::nlohmann_json heavekit_warnings ${ARGN})
+  target_compile_definitions(${name} PRIVATE
+    HEAVEKIT_BINARY="$<TARGET_FILE:heavekit>"
+    HEAVEKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+endfunction()
+
+heavekit_test(polynomial_test)
+heavekit_test(variance_test)
+heavekit_test(filters_test)
+heavekit_test(cli_test)
+add_dependencies(cli_test heavekit)

@@ -1,0 +1,104 @@
+// The CLI as a user runs it: exit codes, messages, JSON shape, and untouched outputs.
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "test_support.h"
+
+using heavekit::test::run_cli;
+
+TEST_CASE("version and help on every subcommand exit 0") {
+  const auto version = run_cli("--version");
+  CHECK(version.exit_code == 0);
+  CHECK_THAT(version.out, Catch::StartsWith("heavekit "));
+  for (const char* sub : {"", "variance", "response"}) {
+    INFO(sub);
+    const auto r = run_cli(std::string(sub) + " --help");
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.out, Catch::Contains("Usage") || Catch::Contains("OPTIONS"));
+  }
+  CHECK(run_cli("").exit_code == 2);
+  CHECK(run_cli("frobnicate").exit_code == 2);
+}
+
+TEST_CASE("variance --json prints every method and their agreement") {
+  const auto r = run_cli("variance --num 1,0,0 --den 1,0.282842712474619,0.04,0.00282842712474619,0.0001 --sigma2 1e-4 --json");
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["status"] == "ok");
+  for (const char* m : {"analytic", "quadrature", "lyapunov", "ode"}) CHECK(j["variance"].contains(m));
+  CHECK(j["variance"]["analytic"].get<double>() == Approx(1e-4 / (std::pow(2.0, 3.5) * 1e-3)).epsilon(1e-12));
+  CHECK(j["max_rel_diff"].get<double>() < 1e-9);
+  const auto one = nlohmann::json::parse(run_cli("variance --num 1 --den 1,1 --method lyapunov --json").out);
+  CHECK(one["variance"].size() == 1);
+}
+
+TEST_CASE("variance: each bad input gives a clear message and exit 2") {
+  struct Case {
+    const char* args;
+    const char* expect;  // in stdout (JSON status) or stderr
+  };
+  const Case cases[] = {
+      {"--num 1 --den 1,-1 --json", "unstable"},
+      {"--num 1 --den 1,0 --json", "marginal"},
+      {"--num 1 --den 1,0,4 --json", "marginal"},
+      {"--num 1,0,0 --den 1,1 --json", "improper"},
+      {"--num 1,0 --den 1,1 --json", "not_strictly_proper"},
+      {"--num 1,x --den 1,1", "--num[1]"},
+      {"--num 1,,2 --den 1,1", "--num[1]"},
+      {"--num 1, --den 1,1", "--num[1]"},
+      {"--num nan --den 1,1", "--num[0]"},
+      {"--num 1 --den 1,inf", "--den[1]"},
+      {"--num 1 --den ''", "--den"},
+      {"--num 1 --den 0", "denominator is zero"},
+      {"--num 1 --den 1,1 --sigma2 -1", "--sigma2"},
+      {"--num 1 --den 1,1 --sigma2 abc", "sigma2"},
+      {"--num 1 --den 1,1 --method simpson", "simpson"},
+      {"--den 1,1", "--num"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.args);
+    const auto r = run_cli(std::string("variance ") + c.args);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.out + r.err, Catch::Contains(c.expect));
+  }
+}
+
+TEST_CASE("response writes the documented CSV and JSON") {
+  const auto csv = run_cli("response --filter standard --omega-c 0.05 --from 0.01 --to 10 --points 50");
+  REQUIRE(csv.exit_code == 0);
+  CHECK_THAT(csv.out, Catch::StartsWith("omega_rad_s,magnitude_db,phase_deg,rel_error\n"));
+  CHECK(std::count(csv.out.begin(), csv.out.end(), '\n') == 51);
+  const auto j = nlohmann::json::parse(
+      run_cli("response --filter pole-zero --omega-c 0.08 --gain 1.2 --zero -0.05 --pole -0.1 --points 10 --json").out);
+  CHECK(j["omega_rad_s"].size() == 10);
+  CHECK(j["filter"] == "pole_zero");
+  CHECK(j["denominator"].size() == 6);
+}
+
+TEST_CASE("response: bad input exits 2 and leaves an existing output file untouched") {
+  const std::string path = std::string(HEAVEKIT_SOURCE_DIR) + "/build_response_test.csv";
+  { std::ofstream(path) << "good content\n"; }
+  const char* bad[] = {
+      "--filter standard",                          // no --omega-c
+      "--filter standard --omega-c 0",              // zero cutoff
+      "--filter standard --omega-c -0.1",           // negative
+      "--filter lead-lag --omega-c 0.1 --v 1",      // no --w
+      "--filter pole-zero --omega-c 0.1 --gain 1",  // no zero/pole
+      "--filter kalman --omega-c 0.1",              // unknown family
+      "--filter standard --omega-c 0.1 --from 0",   // bad range
+      "--filter standard --omega-c 0.1 --from 2 --to 1",
+      "--filter standard --omega-c 0.1 --points 1",
+      "--filter standard --omega-c nan",
+  };
+  for (const char* args : bad) {
+    INFO(args);
+    const auto r = run_cli(std::string("response ") + args + " --out " + path);
+    CHECK(r.exit_code == 2);
+    CHECK_FALSE(r.err.empty());
+    std::ifstream in(path);
+    std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    CHECK(content == "good content\n");
+  }
+  std::remove(path.c_str());
+}
