@@ -2,6 +2,7 @@ add_executable(heavekit
   heavekit/main.cpp
   heavekit/cmd_variance.cpp
   heavekit/cmd_response.cpp
+  heavekit/cmd_verify.cpp
   heavekit/filter_options.cpp
 )
 target_link_libraries(heavekit PRIVATE heavekit_design CLI11::CLI11 nlohmann_json::nlohmann_json heavekit_warnings)

@@ -16,6 +16,13 @@ add_library(heavekit_design STATIC
   variance/lyapunov.cpp
   variance/impulse_ode.cpp
   filters/families.cpp
+  core/step_response.cpp
+  laws/numeric.cpp
+  laws/verify.cpp
+  laws/verify_standard.cpp
+  laws/verify_lead_lag.cpp
+  laws/verify_zero_displacement.cpp
+
   io/parse.cpp
   io/atomic_file.cpp
 )

@@ -1,6 +1,7 @@
 // The CLI as a user runs it: exit codes, messages, JSON shape, and untouched outputs.
 #include <catch2/catch.hpp>
 #include <fstream>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "test_support.h"
@@ -11,7 +12,7 @@ TEST_CASE("version and help on every subcommand exit 0") {
   const auto version = run_cli("--version");
   CHECK(version.exit_code == 0);
   CHECK_THAT(version.out, Catch::StartsWith("heavekit "));
-  for (const char* sub : {"", "variance", "response"}) {
+  for (const char* sub : {"", "variance", "response", "verify"}) {
     INFO(sub);
     const auto r = run_cli(std::string(sub) + " --help");
     CHECK(r.exit_code == 0);
@@ -101,4 +102,34 @@ TEST_CASE("response: bad input exits 2 and leaves an existing output file untouc
     CHECK(content == "good content\n");
   }
   std::remove(path.c_str());
+}
+
+TEST_CASE("verify --json has the documented shape and exits 0 whatever the verdicts") {
+  const auto r = run_cli("verify --json --ratio-count 8 --omega-p-count 2");
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["tolerance"].get<double>() == 1e-6);
+  REQUIRE(j["checks"].is_array());
+  std::set<std::string> equations;
+  for (const auto& c : j["checks"]) {
+    equations.insert(c["equation"].get<std::string>());
+    CHECK((c["status"] == "agree" || c["status"] == "disagree"));
+    CHECK(c.contains("max_rel_error"));
+    CHECK(c.contains("where"));
+    if (c["status"] == "disagree") CHECK(c.contains("reason"));
+  }
+  for (const char* eq : {"4", "7", "10", "11", "12", "16", "19", "20", "22", "24", "25", "26", "27", "29"})
+    CHECK(equations.count(eq) == 1);
+  const auto table = run_cli("verify --ratio-count 8 --omega-p-count 2");
+  CHECK(table.exit_code == 0);
+  CHECK_THAT(table.out, Catch::Contains("DISAGREE") && Catch::Contains("agree,"));
+}
+
+TEST_CASE("verify: bad arguments exit 2 naming the value") {
+  for (const char* args : {"--tolerance -1", "--tolerance nan", "--ratio-count 1", "--R 0", "--gamma 0.5", "--tolerance x"}) {
+    INFO(args);
+    const auto r = run_cli(std::string("verify ") + args);
+    CHECK(r.exit_code == 2);
+    CHECK_FALSE(r.err.empty());
+  }
 }

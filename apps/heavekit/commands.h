@@ -15,6 +15,7 @@ struct Command {
 
 Command add_variance_command(CLI::App& root);
 Command add_response_command(CLI::App& root);
+Command add_verify_command(CLI::App& root);
 
 // Writes to stdout when path is empty or "-", else atomically to the file.
 void emit(const std::string& content, const std::string& path);
