@@ -3,6 +3,9 @@ add_executable(heavekit
   heavekit/cmd_variance.cpp
   heavekit/cmd_response.cpp
   heavekit/cmd_verify.cpp
+  heavekit/cmd_optimize.cpp
+  heavekit/cmd_sweep.cpp
+  heavekit/design_options_cli.cpp
   heavekit/filter_options.cpp
 )
 target_link_libraries(heavekit PRIVATE heavekit_design CLI11::CLI11 nlohmann_json::nlohmann_json heavekit_warnings)

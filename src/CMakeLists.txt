@@ -5,7 +5,6 @@ target_include_directories(heavekit_runtime INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/runtime/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_features(heavekit_runtime INTERFACE cxx_std_17)
-
 # The design side: transfer functions, variances, laws, optimization, sweep, codegen.
 add_library(heavekit_design STATIC
   core/polynomial.cpp
@@ -22,7 +21,15 @@ add_library(heavekit_design STATIC
   laws/verify_standard.cpp
   laws/verify_lead_lag.cpp
   laws/verify_zero_displacement.cpp
-
+  design/cost.cpp
+  design/options.cpp
+  design/point_design.cpp
+  codegen/design_json.cpp
+  design/ipopt_solver.cpp
+  io/sha256.cpp
+  sweep/config.cpp
+  sweep/runner.cpp
+  codegen/table_writer.cpp
   io/parse.cpp
   io/atomic_file.cpp
 )
@@ -30,5 +37,9 @@ add_library(heavekit::design ALIAS heavekit_design)
 target_include_directories(heavekit_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(heavekit_design PUBLIC HEAVEKIT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(heavekit_design
-  PUBLIC Eigen3::Eigen Boost::headers
+  PUBLIC Eigen3::Eigen Boost::headers NLopt::nlopt nlohmann_json::nlohmann_json
   PRIVATE heavekit_warnings)
+# Third-party headers as SYSTEM: Ipopt's warn under -Wextra.
+target_include_directories(heavekit_design SYSTEM PRIVATE ${IPOPT_INCLUDE_DIRS})
+target_link_libraries(heavekit_design PRIVATE PkgConfig::IPOPT)
+target_link_libraries(heavekit_design PUBLIC heavekit_runtime)

@@ -3,6 +3,7 @@
 // returns the function that runs it. Runners return the exit status; they throw
 // std::invalid_argument for bad input (exit 2) and anything else for internal failure (1).
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <functional>
 #include <string>
 
@@ -16,6 +17,10 @@ struct Command {
 Command add_variance_command(CLI::App& root);
 Command add_response_command(CLI::App& root);
 Command add_verify_command(CLI::App& root);
+Command add_optimize_command(CLI::App& root);
+Command add_sweep_command(CLI::App& root);
+Command add_merge_command(CLI::App& root);
+std::string design_table(const nlohmann::json& point);
 
 // Writes to stdout when path is empty or "-", else atomically to the file.
 void emit(const std::string& content, const std::string& path);

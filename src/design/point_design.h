@@ -1,0 +1,60 @@
+#pragma once
+// One grid point: the four families' designs at a sea state, all scored by the same J (31).
+#include <array>
+#include <optional>
+#include <string>
+
+#include "design/options.h"
+
+namespace heavekit::design {
+
+struct Design {
+  Family family = Family::standard;
+  double omega_c_rad_s = 0.0;
+  double v = 0.0, w_rad_s = 0.0;  // lead-lag
+  double a_rad_s = 0.0;           // zero displacement
+  double gain = 1.0, zero_rad_s = 0.0, pole_rad_s = 0.0;  // pole-zero
+  double J = 0.0;
+  std::array<double, 3> errors{};  // e(ωp), e(ω_2), e(ω_3)
+  double noise_std_m = 0.0;
+  double variance_check_rel_diff = 0.0;  // Åström against Lyapunov
+  double settling_time_s = 0.0;          // 2 % settling of the bias-step response
+  bool stable = true;
+  bool admissible = true;  // within the pole-zero constraints, seen as a pole-zero filter
+  std::string note;
+  TransferFunction transfer_function(double zeta) const;
+};
+
+// Scaled optimizer variables u = (ln(ωc/ωp), K, z/ωc, p/ωc).
+using PoleZeroVariables = std::array<double, 4>;
+
+struct SolveReport {
+  int evaluations = 0;
+  int local_solves = 0;
+  std::string status = "ok";  // ok | max_evaluations | failed
+  double min_constraint_margin = 0.0;  // smallest slack over all constraints (relative), ≥ 0 when feasible
+  PoleZeroVariables variables{};
+};
+
+struct PointDesign {
+  SeaState sea;
+  Design standard, lead_lag, zero_displacement, pole_zero;
+  SolveReport solve;
+  double lead_lag_R = 0.0;
+};
+
+Design standard_design(const SeaState& sea, const DesignOptions& options);
+Design lead_lag_design(const SeaState& sea, const DesignOptions& options, double* R_used = nullptr);
+Design zero_displacement_design(const SeaState& sea, const DesignOptions& options);
+
+// The pole-zero design by multi-start NLopt; warm_start (if any) is the neighbour's solution.
+Design pole_zero_design(const SeaState& sea, const DesignOptions& options, const PoleZeroVariables* warm_start,
+                        SolveReport& report);
+// The local solve alone, from one start (exposed for the multi-start tests).
+double solve_pole_zero_from(const SeaState& sea, const DesignOptions& options, PoleZeroVariables& u, int& evaluations,
+                            std::string& status);
+Design pole_zero_from_variables(const SeaState& sea, const DesignOptions& options, const PoleZeroVariables& u);
+
+PointDesign design_point(const SeaState& sea, const DesignOptions& options, const PoleZeroVariables* warm_start);
+
+}  // namespace heavekit::design
