@@ -21,13 +21,14 @@ struct CommandResult {
   std::string err;  // stderr
 };
 
-// Runs `heavekit <args>` through the shell; args are passed verbatim.
-inline CommandResult run_cli(const std::string& args) {
+// Runs `heavekit <args>` through the shell (args verbatim), from `cwd` when given.
+inline CommandResult run_cli(const std::string& args, const std::string& cwd = "") {
   char err_template[] = "/tmp/heavekit_cli_stderr_XXXXXX";
   const int fd = ::mkstemp(err_template);
   if (fd >= 0) ::close(fd);
   const std::string err_file = err_template;
-  const std::string cmd = std::string(HEAVEKIT_BINARY) + " " + args + " 2>" + err_file;
+  const std::string cmd =
+      (cwd.empty() ? "" : "cd '" + cwd + "' && ") + std::string(HEAVEKIT_BINARY) + " " + args + " 2>" + err_file;
   CommandResult r;
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (!pipe) return r;
