@@ -5,6 +5,7 @@ add_executable(heavekit
   heavekit/cmd_verify.cpp
   heavekit/cmd_optimize.cpp
   heavekit/cmd_sweep.cpp
+  heavekit/cmd_lookup.cpp
   heavekit/design_options_cli.cpp
   heavekit/filter_options.cpp
 )

@@ -30,6 +30,7 @@ add_library(heavekit_design STATIC
   sweep/config.cpp
   sweep/runner.cpp
   codegen/table_writer.cpp
+  codegen/table_reader.cpp
   io/parse.cpp
   io/atomic_file.cpp
 )

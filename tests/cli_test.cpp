@@ -12,7 +12,7 @@ TEST_CASE("version and help on every subcommand exit 0") {
   const auto version = run_cli("--version");
   CHECK(version.exit_code == 0);
   CHECK_THAT(version.out, Catch::StartsWith("heavekit "));
-  for (const char* sub : {"", "variance", "response", "verify"}) {
+  for (const char* sub : {"", "variance", "response", "verify", "optimize", "sweep", "merge", "lookup"}) {
     INFO(sub);
     const auto r = run_cli(std::string(sub) + " --help");
     CHECK(r.exit_code == 0);
@@ -132,4 +132,24 @@ TEST_CASE("verify: bad arguments exit 2 naming the value") {
     CHECK(r.exit_code == 2);
     CHECK_FALSE(r.err.empty());
   }
+}
+
+TEST_CASE("lookup --json has the shape of optimize --json plus a status list") {
+  const std::string root = HEAVEKIT_SOURCE_DIR;
+  const auto r = run_cli("lookup --omega-p 0.63 --amplitude 3 --sigma2 1e-4 --json", root);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["status"] == nlohmann::json::array({"ok"}));
+  for (const char* f : {"standard", "lead_lag", "zero_displacement", "pole_zero"}) {
+    CHECK(j["families"][f].contains("omega_c_rad_s"));
+    CHECK(j["families"][f].contains("J"));
+  }
+  for (const char* k : {"gain", "zero", "pole"}) CHECK(j["families"]["pole_zero"].contains(k));
+  // The interpolated design is within 1 % of the direct optimum there.
+  const auto direct = nlohmann::json::parse(run_cli("optimize --omega-p 0.63 --amplitude 3 --sigma2 1e-4 --json").out);
+  CHECK(j["families"]["pole_zero"]["J"].get<double>() <= 1.01 * direct["families"]["pole_zero"]["J"].get<double>());
+  const auto out = nlohmann::json::parse(run_cli("lookup --omega-p 9 --amplitude 3 --sigma2 1 --json", root).out);
+  CHECK(out["status"] == nlohmann::json::array({"omega_p_out_of_range", "sigma2_out_of_range"}));
+  CHECK(run_cli("lookup --omega-p -1 --amplitude 3 --sigma2 1e-4", root).exit_code == 2);
+  CHECK(run_cli("lookup --omega-p 0.6 --amplitude 3 --sigma2 1e-4 --tables /nonexistent.json", root).exit_code == 2);
 }

@@ -20,6 +20,7 @@ Command add_verify_command(CLI::App& root);
 Command add_optimize_command(CLI::App& root);
 Command add_sweep_command(CLI::App& root);
 Command add_merge_command(CLI::App& root);
+Command add_lookup_command(CLI::App& root);
 std::string design_table(const nlohmann::json& point);
 
 // Writes to stdout when path is empty or "-", else atomically to the file.

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <unsupported/Eigen/AutoDiff>
 
-#include "laws/standard.h"
 
 namespace heavekit::design {
 namespace {
@@ -33,11 +32,10 @@ class PoleZeroNlp : public Ipopt::TNLP {
   bool get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l, Number* g_u) override {
     g_l[0] = -1e19;
     g_u[0] = 0.0;
-    const Constraints& c = options_.constraints;
-    const double lo[4] = {std::log(c.omega_c_ratio_min), c.gain_min, c.zero_ratio_min, -c.pole_ratio_max};
-    const double hi[4] = {std::log(c.omega_c_ratio_max), c.gain_max, c.zero_ratio_max, -c.pole_ratio_min};
-    std::copy(lo, lo + 4, x_l);
-    std::copy(hi, hi + 4, x_u);
+    PoleZeroVariables lo, hi;
+    variable_bounds(options_.constraints, lo, hi);
+    std::copy(lo.begin(), lo.end(), x_l);
+    std::copy(hi.begin(), hi.end(), x_u);
     return true;
   }
   bool get_starting_point(Index, bool, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
@@ -92,29 +90,12 @@ class PoleZeroNlp : public Ipopt::TNLP {
   double scale_;
 };
 
-double halton(int index, int base) {
-  double f = 1.0, r = 0.0;
-  for (int i = index; i > 0; i /= base) {
-    f /= base;
-    r += f * (i % base);
-  }
-  return r;
-}
-
 }  // namespace
 
 IpoptResult solve_pole_zero_ipopt(const SeaState& sea, const DesignOptions& options) {
-  const Constraints& c = options.constraints;
-  const double lo[4] = {std::log(c.omega_c_ratio_min), c.gain_min, c.zero_ratio_min, -c.pole_ratio_max};
-  const double hi[4] = {std::log(c.omega_c_ratio_max), c.gain_max, c.zero_ratio_max, -c.pole_ratio_min};
-  const double r_std = laws::standard_optimal_cutoff(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2) / sea.omega_p_rad_s;
-  std::vector<PoleZeroVariables> starts{{std::log(r_std), 1.0, -1.0, -1.0}};
-  for (int k = 1; k <= options.solver.starts; ++k) {
-    PoleZeroVariables s;
-    const int bases[4] = {2, 3, 5, 7};
-    for (int i = 0; i < 4; ++i) s[i] = lo[i] + (hi[i] - lo[i]) * halton(k, bases[i]);
-    starts.push_back(s);
-  }
+  PoleZeroVariables lo, hi;
+  variable_bounds(options.constraints, lo, hi);
+  const std::vector<PoleZeroVariables> starts = global_starts(sea, options, nullptr);
   const double scale = std::max(standard_design(sea, options).J, 1e-300);
   IpoptResult best;
   best.J = INFINITY;

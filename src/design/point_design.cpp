@@ -6,6 +6,7 @@
 #include <nlopt.hpp>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "core/halton.h"
 #include "core/step_response.h"
 #include "laws/lead_lag.h"
 #include "laws/numeric.h"
@@ -34,8 +35,9 @@ double clamp_cutoff(double omega_c, const SeaState& sea, const Constraints& c, s
   return std::clamp(omega_c, lo, hi);
 }
 
-// J, errors, noise (cross-checked), settling and stability of a design whose parameters are set.
-void complete(Design& d, const SeaState& sea, const DesignOptions& options) {
+}  // namespace
+
+void evaluate_design(Design& d, const SeaState& sea, const DesignOptions& options) {
   const TransferFunction h = d.transfer_function(options.zeta);
   d.stable = h.stability() == Stability::stable;
   d.J = cost(h, sea, options.cost);
@@ -48,8 +50,6 @@ void complete(Design& d, const SeaState& sea, const DesignOptions& options) {
   d.settling_time_s = settling_time_s(h);
 }
 
-}  // namespace
-
 Design standard_design(const SeaState& sea, const DesignOptions& options) {
   Design d;
   d.family = Family::standard;
@@ -57,7 +57,7 @@ Design standard_design(const SeaState& sea, const DesignOptions& options) {
                                  options.constraints, d.note);  // (12)
   d.gain = 1.0;
   d.zero_rad_s = d.pole_rad_s = -d.omega_c_rad_s;  // H as the case K = 1, z = p of Hpz
-  complete(d, sea, options);
+  evaluate_design(d, sea, options);
   return d;
 }
 
@@ -87,7 +87,7 @@ Design lead_lag_design(const SeaState& sea, const DesignOptions& options, double
   const double z_ratio = d.zero_rad_s / d.omega_c_rad_s, p_ratio = -d.pole_rad_s / d.omega_c_rad_s;
   d.admissible = d.gain >= c.gain_min && d.gain <= c.gain_max && z_ratio >= c.zero_ratio_min &&
                  z_ratio <= c.zero_ratio_max && p_ratio >= c.pole_ratio_min && p_ratio <= c.pole_ratio_max;
-  complete(d, sea, options);
+  evaluate_design(d, sea, options);
   if (!d.admissible) {
     if (!d.note.empty()) d.note += "; ";
     d.note += "outside the pole-zero constraints (gain v < 0 or pole/zero beyond their ratio bounds)";
@@ -102,7 +102,7 @@ Design zero_displacement_design(const SeaState& sea, const DesignOptions& option
   d.omega_c_rad_s = clamp_cutoff(laws::zd_optimal_cutoff(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2), sea,
                                  options.constraints, d.note);                   // (29)
   d.a_rad_s = laws::zd_optimal_a(d.omega_c_rad_s, sea.omega_p_rad_s);            // (25)
-  complete(d, sea, options);
+  evaluate_design(d, sea, options);
   return d;
 }
 
@@ -134,33 +134,40 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
   return J.value() / p->scale;
 }
 
-void bounds(const SeaState&, const Constraints& c, PoleZeroVariables& lo, PoleZeroVariables& hi) {
-  lo = {std::log(c.omega_c_ratio_min), c.gain_min, c.zero_ratio_min, -c.pole_ratio_max};
-  hi = {std::log(c.omega_c_ratio_max), c.gain_max, c.zero_ratio_max, -c.pole_ratio_min};
-}
-
 nlopt::algorithm algorithm_named(const std::string& name) { return name == "mma" ? nlopt::LD_MMA : nlopt::LD_SLSQP; }
 
 double band_gain(unsigned, const double* x, double* grad, void* data) {
   return band_gain_constraint(x, static_cast<Problem*>(data)->options->constraints.band_gain_min, grad);
 }
 
-// Halton sequence in bases 2, 3, 5, 7: deterministic, well spread starts.
-double halton(int index, int base) {
-  double f = 1.0, r = 0.0;
-  for (int i = index; i > 0; i /= base) {
-    f /= base;
-    r += f * (i % base);
-  }
-  return r;
+}  // namespace
+
+void variable_bounds(const Constraints& c, PoleZeroVariables& lo, PoleZeroVariables& hi) {
+  lo = {std::log(c.omega_c_ratio_min), c.gain_min, c.zero_ratio_min, -c.pole_ratio_max};
+  hi = {std::log(c.omega_c_ratio_max), c.gain_max, c.zero_ratio_max, -c.pole_ratio_min};
 }
 
-}  // namespace
+std::vector<PoleZeroVariables> global_starts(const SeaState& sea, const DesignOptions& options,
+                                             const PoleZeroVariables* warm_start) {
+  PoleZeroVariables lo, hi;
+  variable_bounds(options.constraints, lo, hi);
+  std::vector<PoleZeroVariables> starts;
+  if (warm_start) starts.push_back(*warm_start);
+  const double r_std = laws::standard_optimal_cutoff(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2) / sea.omega_p_rad_s;
+  starts.push_back({std::log(r_std), 1.0, -1.0, -1.0});
+  const int bases[4] = {2, 3, 5, 7};
+  for (int k = 1; k <= options.solver.starts; ++k) {
+    PoleZeroVariables s;
+    for (int i = 0; i < 4; ++i) s[i] = lo[i] + (hi[i] - lo[i]) * halton(k, bases[i]);
+    starts.push_back(s);
+  }
+  return starts;
+}
 
 double solve_pole_zero_from(const SeaState& sea, const DesignOptions& options, PoleZeroVariables& u, int& evaluations,
                             std::string& status) {
   PoleZeroVariables lo, hi;
-  bounds(sea, options.constraints, lo, hi);
+  variable_bounds(options.constraints, lo, hi);
   for (int i = 0; i < 4; ++i) u[i] = std::clamp(u[i], lo[i], hi[i]);
   Problem problem{&sea, &options, std::max(standard_design(sea, options).J, 1e-300)};
   nlopt::opt opt(algorithm_named(options.solver.local_algorithm), 4);
@@ -195,24 +202,15 @@ Design pole_zero_from_variables(const SeaState& sea, const DesignOptions& option
   d.gain = u[1];
   d.zero_rad_s = u[2] * d.omega_c_rad_s;
   d.pole_rad_s = u[3] * d.omega_c_rad_s;
-  complete(d, sea, options);
+  evaluate_design(d, sea, options);
   return d;
 }
 
 Design pole_zero_design(const SeaState& sea, const DesignOptions& options, const PoleZeroVariables* warm_start,
                         SolveReport& report) {
   PoleZeroVariables lo, hi;
-  bounds(sea, options.constraints, lo, hi);
-  std::vector<PoleZeroVariables> starts;
-  if (warm_start) starts.push_back(*warm_start);
-  const double r_std = laws::standard_optimal_cutoff(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2) / sea.omega_p_rad_s;
-  starts.push_back({std::log(r_std), 1.0, -1.0, -1.0});  // the standard filter itself (z = p)
-  for (int k = 1; k <= options.solver.starts; ++k) {
-    PoleZeroVariables s;
-    const int bases[4] = {2, 3, 5, 7};
-    for (int i = 0; i < 4; ++i) s[i] = lo[i] + (hi[i] - lo[i]) * halton(k, bases[i]);
-    starts.push_back(s);
-  }
+  variable_bounds(options.constraints, lo, hi);
+  const std::vector<PoleZeroVariables> starts = global_starts(sea, options, warm_start);
   double best = INFINITY;
   report = SolveReport{};
   for (PoleZeroVariables u : starts) {

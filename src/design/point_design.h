@@ -3,6 +3,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "design/options.h"
 
@@ -43,9 +44,20 @@ struct PointDesign {
   double lead_lag_R = 0.0;
 };
 
+// Fills J, errors, noise (cross-checked), settling and stability of a design whose
+// family and parameters are set.
+void evaluate_design(Design& d, const SeaState& sea, const DesignOptions& options);
+
 Design standard_design(const SeaState& sea, const DesignOptions& options);
 Design lead_lag_design(const SeaState& sea, const DesignOptions& options, double* R_used = nullptr);
 Design zero_displacement_design(const SeaState& sea, const DesignOptions& options);
+
+// Box bounds of the scaled variables, from the constraints.
+void variable_bounds(const Constraints& c, PoleZeroVariables& lo, PoleZeroVariables& hi);
+// The global stage's starts: the warm start (if any), the standard filter itself (K = 1,
+// z = p) and solver.starts Halton points of the box.
+std::vector<PoleZeroVariables> global_starts(const SeaState& sea, const DesignOptions& options,
+                                             const PoleZeroVariables* warm_start);
 
 // The pole-zero design by multi-start NLopt; warm_start (if any) is the neighbour's solution.
 Design pole_zero_design(const SeaState& sea, const DesignOptions& options, const PoleZeroVariables* warm_start,

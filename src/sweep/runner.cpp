@@ -6,6 +6,7 @@
 #include <mutex>
 #include <thread>
 
+#include "core/halton.h"
 #include "design/ipopt_solver.h"
 #include "heavekit/runtime/table_interpolation.h"
 
@@ -77,14 +78,6 @@ SweepResult run_sweep(const SweepConfig& config, const RunOptions& options) {
 }
 
 namespace {
-double halton(int index, int base) {
-  double f = 1.0, r = 0.0;
-  for (int i = index; i > 0; i /= base) {
-    f /= base;
-    r += f * (i % base);
-  }
-  return r;
-}
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());

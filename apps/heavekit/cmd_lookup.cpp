@@ -1,0 +1,79 @@
+// heavekit lookup: what the runtime would use at a sea state, through the runtime's own
+// table lookup (heavekit/runtime/design_table.h) on a table JSON written by the sweep.
+#include <iostream>
+
+#include "codegen/design_json.h"
+#include "commands.h"
+#include "design_options_cli.h"
+#include "codegen/table_reader.h"
+#include "heavekit/runtime/design_table.h"
+#include "io/atomic_file.h"
+
+namespace heavekit::cli {
+namespace {
+
+design::Design from_runtime(const runtime::FilterDesign<double>& r, Family family) {
+  design::Design d;
+  d.family = family;
+  d.omega_c_rad_s = r.omega_c_rad_s;
+  d.v = r.v;
+  d.w_rad_s = r.w_rad_s;
+  d.a_rad_s = r.a_rad_s;
+  d.gain = r.gain;
+  d.zero_rad_s = r.zero_rad_s;
+  d.pole_rad_s = r.pole_rad_s;
+  return d;
+}
+
+runtime::FilterFamily runtime_family(Family f) {
+  switch (f) {
+    case Family::standard: return runtime::FilterFamily::standard;
+    case Family::lead_lag: return runtime::FilterFamily::lead_lag;
+    case Family::zero_displacement: return runtime::FilterFamily::zero_displacement;
+    case Family::pole_zero: return runtime::FilterFamily::pole_zero;
+  }
+  return runtime::FilterFamily::standard;
+}
+
+}  // namespace
+
+Command add_lookup_command(CLI::App& root) {
+  struct Options {
+    DesignCli design;
+    std::string tables = "tables/heave_tables.json";
+    bool json = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* app = root.add_subcommand(
+      "lookup", "The designs the runtime interpolates from the compiled-in tables at one sea state, and their J");
+  opt->design.add_sea_state(*app);
+  app->add_option("--tables", opt->tables, "table JSON written by `heavekit sweep`")->capture_default_str();
+  app->add_flag("--json", opt->json, "print JSON (the shape of optimize --json, plus status)");
+  auto run = [opt]() {
+    opt->design.finalize();
+    const design::SeaState& sea = opt->design.sea;
+    const codegen::LoadedTables tables = codegen::load_tables(io::read_file(opt->tables), opt->tables);
+    const runtime::DesignTableView view = tables.view();
+    nlohmann::json j;
+    j["sea_state"] = {{"omega_p_rad_s", sea.omega_p_rad_s}, {"amplitude_m", sea.amplitude_m}, {"sigma2", sea.sigma2}};
+    unsigned status = 0;
+    for (Family f : all_families) {
+      const auto looked_up = runtime::lookup_design(view, runtime_family(f), sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2);
+      status |= looked_up.status;
+      design::Design d = from_runtime(looked_up.design, f);
+      design::evaluate_design(d, sea, opt->design.options);
+      j["families"][json_name(f)] = codegen::to_json(d);
+    }
+    j["status"] = nlohmann::json::array();
+    if (status == runtime::lookup_ok) j["status"].push_back("ok");
+    if (status & runtime::omega_p_out_of_range) j["status"].push_back("omega_p_out_of_range");
+    if (status & runtime::amplitude_out_of_range) j["status"].push_back("amplitude_out_of_range");
+    if (status & runtime::sigma2_out_of_range) j["status"].push_back("sigma2_out_of_range");
+    j["tables"] = tables.generated;
+    std::cout << (opt->json ? j.dump(2) + "\n" : design_table(j) + "status: " + j["status"].dump() + "\n");
+    return 0;
+  };
+  return {app, run};
+}
+
+}  // namespace heavekit::cli

@@ -1,0 +1,22 @@
+#pragma once
+// Reads a table JSON written by `heavekit sweep` back into columns the runtime can view.
+#include <string>
+#include <vector>
+
+#include "heavekit/runtime/design_table.h"
+
+namespace heavekit::codegen {
+
+struct LoadedTables {
+  std::string generated;  // line 1 of the file
+  std::vector<double> axes[3];
+  bool log_spacing[3] = {true, true, true};
+  double zeta = 0.70710678118654752;
+  std::vector<double> columns[10];  // in DesignTableView's order
+  runtime::DesignTableView view() const;
+};
+
+// Throws std::invalid_argument naming the file and the problem.
+LoadedTables load_tables(const std::string& json_text, const std::string& name);
+
+}  // namespace heavekit::codegen

@@ -1,0 +1,98 @@
+#pragma once
+// From a sea state to a filter design, through the generated tables: the lookup a
+// controller runs when its sea-state estimate changes.
+#include "heavekit/runtime/discrete_filter.h"
+#include "heavekit/runtime/table_interpolation.h"
+
+namespace heavekit::runtime {
+
+enum LookupStatus : unsigned {
+  lookup_ok = 0,
+  omega_p_out_of_range = 1u << 0,   // clamped to the table's ωp edge
+  amplitude_out_of_range = 1u << 1, // clamped to the table's Ap edge
+  sigma2_out_of_range = 1u << 2,    // clamped to the table's σn² edge
+};
+
+template <class T>
+struct TableLookup {
+  FilterDesign<T> design;
+  unsigned status = lookup_ok;
+};
+
+// Non-owning view of a design table: the grid and one parameter column per design
+// quantity, each grid.size() long, row-major as in the generated header.
+struct DesignTableView {
+  GridView grid;
+  double zeta = 0.70710678118654752;
+  const double* standard_omega_c_rad_s = nullptr;
+  const double* lead_lag_omega_c_rad_s = nullptr;
+  const double* lead_lag_v = nullptr;
+  const double* lead_lag_w_rad_s = nullptr;
+  const double* zero_displacement_omega_c_rad_s = nullptr;
+  const double* zero_displacement_a_rad_s = nullptr;
+  const double* pole_zero_omega_c_rad_s = nullptr;
+  const double* pole_zero_gain = nullptr;
+  const double* pole_zero_zero_rad_s = nullptr;
+  const double* pole_zero_pole_rad_s = nullptr;
+};
+
+// The view of a generated header's tables: view_of<heavekit::tables::Table>().
+template <class Table>
+DesignTableView view_of() noexcept {
+  static_assert(Table::pole_zero_gain.size() ==
+                    Table::omega_p_rad_s.size() * Table::amplitude_m.size() * Table::sigma2_m2_s3.size(),
+                "table arrays do not match the grid");
+  DesignTableView v;
+  v.grid = {{{Table::omega_p_rad_s.data(), Table::omega_p_rad_s.size(), Table::omega_p_log_spacing},
+             {Table::amplitude_m.data(), Table::amplitude_m.size(), Table::amplitude_log_spacing},
+             {Table::sigma2_m2_s3.data(), Table::sigma2_m2_s3.size(), Table::sigma2_log_spacing}}};
+  v.zeta = Table::zeta;
+  v.standard_omega_c_rad_s = Table::standard_omega_c_rad_s.data();
+  v.lead_lag_omega_c_rad_s = Table::lead_lag_omega_c_rad_s.data();
+  v.lead_lag_v = Table::lead_lag_v.data();
+  v.lead_lag_w_rad_s = Table::lead_lag_w_rad_s.data();
+  v.zero_displacement_omega_c_rad_s = Table::zero_displacement_omega_c_rad_s.data();
+  v.zero_displacement_a_rad_s = Table::zero_displacement_a_rad_s.data();
+  v.pole_zero_omega_c_rad_s = Table::pole_zero_omega_c_rad_s.data();
+  v.pole_zero_gain = Table::pole_zero_gain.data();
+  v.pole_zero_zero_rad_s = Table::pole_zero_zero_rad_s.data();
+  v.pole_zero_pole_rad_s = Table::pole_zero_pole_rad_s.data();
+  return v;
+}
+
+// Multilinear in the sweep's (log) axes, clamped at the edges with status bits.
+template <class T>
+TableLookup<T> lookup_design(const DesignTableView& table, FilterFamily family, T omega_p_rad_s, T amplitude_m,
+                             T sigma2) noexcept {
+  const GridView& grid = table.grid;
+  const AxisPosition<T> pos[3] = {locate(grid.axes[0], omega_p_rad_s), locate(grid.axes[1], amplitude_m),
+                                  locate(grid.axes[2], sigma2)};
+  TableLookup<T> out;
+  out.status = (pos[0].clamped ? omega_p_out_of_range : 0u) | (pos[1].clamped ? amplitude_out_of_range : 0u) |
+               (pos[2].clamped ? sigma2_out_of_range : 0u);
+  auto at = [&](const double* column) { return interpolate(grid, column, pos); };
+  FilterDesign<T>& d = out.design;
+  d.family = family;
+  d.zeta = T(table.zeta);
+  switch (family) {
+    case FilterFamily::standard: d.omega_c_rad_s = at(table.standard_omega_c_rad_s); break;
+    case FilterFamily::lead_lag:
+      d.omega_c_rad_s = at(table.lead_lag_omega_c_rad_s);
+      d.v = at(table.lead_lag_v);
+      d.w_rad_s = at(table.lead_lag_w_rad_s);
+      break;
+    case FilterFamily::zero_displacement:
+      d.omega_c_rad_s = at(table.zero_displacement_omega_c_rad_s);
+      d.a_rad_s = at(table.zero_displacement_a_rad_s);
+      break;
+    case FilterFamily::pole_zero:
+      d.omega_c_rad_s = at(table.pole_zero_omega_c_rad_s);
+      d.gain = at(table.pole_zero_gain);
+      d.zero_rad_s = at(table.pole_zero_zero_rad_s);
+      d.pole_rad_s = at(table.pole_zero_pole_rad_s);
+      break;
+  }
+  return out;
+}
+
+}  // namespace heavekit::runtime

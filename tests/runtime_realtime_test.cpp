@@ -1,0 +1,64 @@
+// Real-time guarantees of the runtime, in a translation unit built with -fno-exceptions
+// -fno-rtti (tests/CMakeLists.txt): it includes the runtime headers and the generated
+// tables, replaces the global allocation functions with counting ones, and requires zero
+// heap allocations in coefficient computation, table interpolation and every per-sample
+// step (Drake's LimitMalloc idea). No test framework: frameworks allocate.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+
+#include "../tables/heave_tables.hpp"
+#include "heavekit/runtime/design_table.h"
+
+namespace {
+bool counting = false;
+long allocations = 0;
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (counting) ++allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  std::abort();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+template <class T>
+bool run_one(const char* name) {
+  using namespace heavekit;
+  namespace ht = heavekit::tables;
+  counting = true;
+  allocations = 0;
+  const runtime::DesignTableView view = runtime::view_of<ht::Table>();
+  runtime::DiscreteHeaveFilter<T> filter;
+  runtime::FilterCoefficients<T> c = runtime::make_coefficients(runtime::FilterDesign<T>{}, T(0.01), T(0.63));
+  T worst = T(0);
+  bool finite = true;
+  for (int k = 0; k < 200000; ++k) {
+    if (k % 1000 == 0) {  // re-design every 10 s, as the adaptive loop does
+      const T wp = T(0.5) + T(0.3) * T(std::sin(k * 1e-5));
+      const auto looked_up = runtime::lookup_design(view, runtime::FilterFamily::pole_zero, wp, T(2.0), T(1e-4));
+      c = runtime::make_coefficients(looked_up.design, T(0.01), wp);
+      if (!c.valid) finite = false;
+    }
+    const T u = T(-2.0 * 0.4 * std::sin(0.63 * k * 0.01));
+    const auto out = filter.step(c, u);
+    worst = std::fmax(worst, std::fabs(out.heave_m));
+    finite = finite && std::isfinite(out.heave_m);
+  }
+  counting = false;
+  const bool ok = allocations == 0 && finite && filter.finite() && worst < T(100);
+  std::printf("%s: %s (%ld heap allocations, output bounded by %g m)\n", name, ok ? "passed" : "FAILED", allocations,
+              double(worst));
+  return ok;
+}
+
+int main() {
+  const int failed = (run_one<double>("double") ? 0 : 1) + (run_one<float>("float") ? 0 : 1);
+  std::printf("%d passed, %d failed\n", 2 - failed, failed);
+  return failed == 0 ? 0 : 1;
+}
