@@ -1,2 +1,2 @@
-add_executable(heavekit_bench variance_bench.cpp)
+add_executable(heavekit_bench variance_bench.cpp runtime_bench.cpp)
 target_link_libraries(heavekit_bench PRIVATE heavekit_design benchmark::benchmark heavekit_warnings)

@@ -153,3 +153,16 @@ TEST_CASE("lookup --json has the shape of optimize --json plus a status list") {
   CHECK(run_cli("lookup --omega-p -1 --amplitude 3 --sigma2 1e-4", root).exit_code == 2);
   CHECK(run_cli("lookup --omega-p 0.6 --amplitude 3 --sigma2 1e-4 --tables /nonexistent.json", root).exit_code == 2);
 }
+
+TEST_CASE("the README's runtime example is the one compiled as a test") {
+  const std::string root = HEAVEKIT_SOURCE_DIR;
+  std::ifstream readme_in(root + "/README.md"), example_in(root + "/tests/readme_example_test.cpp");
+  const std::string readme((std::istreambuf_iterator<char>(readme_in)), std::istreambuf_iterator<char>());
+  const std::string example((std::istreambuf_iterator<char>(example_in)), std::istreambuf_iterator<char>());
+  const std::string begin = "// --- README example begins ---\n", end = "// --- README example ends ---";
+  const auto b = example.find(begin), e = example.find(end);
+  REQUIRE(b != std::string::npos);
+  REQUIRE(e != std::string::npos);
+  const std::string block = example.substr(b + begin.size(), e - b - begin.size()) + "}\n";
+  CHECK(readme.find("```cpp\n" + block + "```") != std::string::npos);
+}

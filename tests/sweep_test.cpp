@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
 #include "io/sha256.h"
@@ -68,6 +69,18 @@ TEST_CASE("output is byte-identical whatever --jobs is, and merged shards equal 
                                "/shards/heave_tables.shard-1-of-3.json");
   CHECK(partial.exit_code == 2);
   CHECK_THAT(partial.err, Catch::Contains("none of the shards"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("the Ipopt cross-check runs under parallel jobs and agrees with NLopt") {
+  const std::string dir = temp_dir("cross_check");
+  const std::string config = write(dir, "small.json", kSmallConfig);
+  const auto r = run_cli("sweep --quiet --config " + config + " --out " + dir + " --jobs 2 --cross-check ipopt");
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("Ipopt cross-check"));
+  const auto j = nlohmann::json::parse(slurp(dir + "/heave_tables.json"));
+  CHECK(j["summary"]["max_ipopt_rel_diff"].get<double>() < 1e-6);
+  for (const auto& point : j["points"]) CHECK(point["cross_check"]["ipopt_status"] == "ok");
   fs::remove_all(dir);
 }
 

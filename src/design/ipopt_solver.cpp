@@ -6,6 +6,7 @@
 #include <IpTNLP.hpp>
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <unsupported/Eigen/AutoDiff>
 
 
@@ -93,9 +94,17 @@ class PoleZeroNlp : public Ipopt::TNLP {
 }  // namespace
 
 IpoptResult solve_pole_zero_ipopt(const SeaState& sea, const DesignOptions& options) {
+  // Debian's Ipopt uses the sequential MUMPS, which is not thread-safe: one solve at a time.
+  static std::mutex ipopt_mutex;
+  std::lock_guard<std::mutex> lock(ipopt_mutex);
   PoleZeroVariables lo, hi;
   variable_bounds(options.constraints, lo, hi);
-  const std::vector<PoleZeroVariables> starts = global_starts(sea, options, nullptr);
+  // Ipopt is serialized, so it gets three starts: the standard filter moved off the flat
+  // z = p manifold (an interior-point method stalls on it), and the first two Halton points.
+  std::vector<PoleZeroVariables> starts = global_starts(sea, options, nullptr);
+  starts.resize(std::min<std::size_t>(starts.size(), 3));
+  starts[0][2] = -2.0;
+  starts[0][3] = -0.5;
   const double scale = std::max(standard_design(sea, options).J, 1e-300);
   IpoptResult best;
   best.J = INFINITY;
@@ -106,8 +115,8 @@ IpoptResult solve_pole_zero_ipopt(const SeaState& sea, const DesignOptions& opti
     app->Options()->SetStringValue("sb", "yes");
     app->Options()->SetIntegerValue("print_level", 0);
     app->Options()->SetStringValue("hessian_approximation", "limited-memory");
-    app->Options()->SetNumericValue("tol", 1e-11);
-    app->Options()->SetIntegerValue("max_iter", 3000);
+    app->Options()->SetNumericValue("tol", 1e-10);
+    app->Options()->SetIntegerValue("max_iter", 500);
     if (app->Initialize() != Ipopt::Solve_Succeeded) continue;
     const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
     if (nlp->objective_ < best.J) {

@@ -14,8 +14,9 @@ struct IpoptResult {
   int iterations = 0;
 };
 
-// Multi-start like the NLopt path (the standard filter and the quasi-random starts), no
-// warm start, best of all.
+// Thread-safe by serialization (Ipopt's sequential MUMPS is not reentrant).
+// Multi-start (a perturbed standard filter and two Halton points), no warm start, best
+// of all: independent of the NLopt result it checks.
 IpoptResult solve_pole_zero_ipopt(const SeaState& sea, const DesignOptions& options);
 
 }  // namespace heavekit::design

@@ -17,13 +17,14 @@ std::size_t point_index(const SweepConfig& c, int i, int j, int k) {
 }
 
 design::PointDesign rebuild_point(const SweepConfig& config, const design::SeaState& sea,
-                                  const design::SolveReport& solve) {
+                                  const design::SolveReport& solve, const design::Design* evaluated_pole_zero) {
   design::PointDesign p;
   p.sea = sea;
   p.standard = design::standard_design(sea, config.design);
   p.lead_lag = design::lead_lag_design(sea, config.design, &p.lead_lag_R);
   p.zero_displacement = design::zero_displacement_design(sea, config.design);
-  p.pole_zero = design::pole_zero_from_variables(sea, config.design, solve.variables);
+  p.pole_zero = evaluated_pole_zero ? *evaluated_pole_zero
+                                    : design::pole_zero_from_variables(sea, config.design, solve.variables);
   if (solve.status == "failed" && config.design.constraints.settling_max_s)
     p.pole_zero.note = "no design within the bounds meets settling_max_s";
   p.pole_zero.admissible = p.pole_zero.stable && solve.min_constraint_margin >= -1e-9;
@@ -51,10 +52,10 @@ SweepResult run_sweep(const SweepConfig& config, const RunOptions& options) {
         const design::SeaState sea{wp[static_cast<std::size_t>(i)], amp[static_cast<std::size_t>(j)],
                                    s2[static_cast<std::size_t>(k)]};
         design::SolveReport solve;
-        design::pole_zero_design(sea, config.design, warm ? &*warm : nullptr, solve);
+        const design::Design pole_zero = design::pole_zero_design(sea, config.design, warm ? &*warm : nullptr, solve);
         warm = solve.variables;
         PointRecord& record = result.points[point_index(config, i, j, k)];
-        record.design = rebuild_point(config, sea, solve);
+        record.design = rebuild_point(config, sea, solve, &pole_zero);
         record.computed = true;
         if (options.cross_check_ipopt) {
           const design::IpoptResult ip = design::solve_pole_zero_ipopt(sea, config.design);

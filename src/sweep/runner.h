@@ -40,8 +40,10 @@ SweepResult run_sweep(const SweepConfig& config, const RunOptions& options);
 
 // Rebuilds a grid point from the optimizer's variables and solver statistics (what a shard
 // stores): the same code path as a direct run, so merged files are byte-identical.
+// `evaluated_pole_zero`, when given, is that design already evaluated by the solve.
 design::PointDesign rebuild_point(const SweepConfig& config, const design::SeaState& sea,
-                                  const design::SolveReport& solve);
+                                  const design::SolveReport& solve,
+                                  const design::Design* evaluated_pole_zero = nullptr);
 
 struct InterpolationQuality {
   int samples = 0;

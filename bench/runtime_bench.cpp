@@ -1,0 +1,43 @@
+// Per-sample cost of the runtime's discretized heave filter at 100 Hz.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "heavekit/runtime/discrete_filter.h"
+
+namespace {
+using namespace heavekit::runtime;
+
+template <class T>
+void BM_DiscreteHeaveFilterStep(benchmark::State& state) {
+  FilterDesign<T> d;
+  d.family = FilterFamily::pole_zero;
+  d.omega_c_rad_s = T(0.1);
+  d.gain = T(0.86);
+  d.zero_rad_s = T(-0.33);
+  d.pole_rad_s = T(-0.025);
+  const FilterCoefficients<T> c = make_coefficients(d, T(0.01), T(0.63));
+  DiscreteHeaveFilter<T> f;
+  T u = T(0.1);
+  for (auto _ : state) {
+    u = -u;  // data dependence without a libm call in the loop
+    benchmark::DoNotOptimize(f.step(c, u));
+  }
+}
+BENCHMARK_TEMPLATE(BM_DiscreteHeaveFilterStep, double);
+BENCHMARK_TEMPLATE(BM_DiscreteHeaveFilterStep, float);
+
+void BM_MakeCoefficients(benchmark::State& state) {
+  FilterDesign<double> d;
+  d.family = FilterFamily::pole_zero;
+  d.gain = 0.86;
+  d.zero_rad_s = -0.33;
+  d.pole_rad_s = -0.025;
+  double wp = 0.63;
+  for (auto _ : state) {
+    wp += 1e-9;
+    benchmark::DoNotOptimize(make_coefficients(d, 0.01, wp));
+  }
+}
+BENCHMARK(BM_MakeCoefficients);
+}  // namespace
