@@ -31,6 +31,7 @@ add_library(heavekit_design STATIC
   sweep/runner.cpp
   codegen/table_writer.cpp
   codegen/table_reader.cpp
+  sea/synthesis.cpp
   io/parse.cpp
   io/atomic_file.cpp
 )

@@ -23,6 +23,7 @@ heavekit_test(cli_test)
 add_dependencies(cli_test heavekit)
 heavekit_test(table_header_test)
 heavekit_test(runtime_filter_test)
+heavekit_test(sea_state_test)
 # The generated header must compile alone under the strictest warnings.
 target_compile_options(table_header_test PRIVATE -Wall -Wextra -Wpedantic -Werror)
 if(HEAVEKIT_SANITIZE)

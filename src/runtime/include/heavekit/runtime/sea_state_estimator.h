@@ -1,0 +1,246 @@
+#pragma once
+// Online sea-state estimate (paper Sec. 2.4): dominant heave frequency ωp and amplitude Ap
+// from the vertical acceleration alone.
+//
+//   a_z − g ─► 4th-order Butterworth anti-alias ─► decimate to analysis_rate_hz ─► window of N
+//   every update_every decimated samples: Hann window, FFT, one-sided acceleration PSD S_a(ω),
+//   exponentially averaged over spectrum_time_constant_s; heave PSD S_η = (S_a − σn²/π)⁺ / ω⁴
+//   above omega_min_rad_s (the accelerometer's white-noise floor removed first);
+//   ωp: the highest heave-spectrum peak, refined by a parabola through log S_η at the three
+//       bins around it; a peak away from the tracked one takes over only when its band
+//       energy exceeds the tracked one's by `hysteresis` (bimodal seas do not flip);
+//   Ap: √(2 m0) with m0 the heave-spectrum moment over [band_low, band_high]·ωp (eq. 13 in
+//       the frequency domain), or eq. (14) as printed, √(2/N Σ a_j²/ωp⁴), if chosen;
+//   calm sea (Ap below calm_amplitude_m): hold the last good state (or the defaults);
+//   both estimates are low-passed with estimate_time_constant_s, as the paper does.
+#include <array>
+#include <cmath>
+#include <complex>
+#include <cstddef>
+
+#include "heavekit/runtime/fft.h"
+
+namespace heavekit::runtime {
+
+enum SeaStateStatus : unsigned {
+  sea_state_ok = 0,
+  sea_state_settling = 1u << 0,  // not enough spectra averaged yet: defaults in use
+  sea_state_calm = 1u << 1,      // no clear heave: holding the last good state
+};
+
+enum class AmplitudeMethod : unsigned char { band_moment, printed_eq14 };
+
+template <class T>
+struct SeaStateOptions {
+  T sample_rate_hz = T(100);
+  T analysis_rate_hz = T(4);
+  std::size_t update_every = 64;  // decimated samples between spectra (16 s at 4 Hz)
+  T omega_min_rad_s = T(0.2);     // low-frequency floor of the peak search
+  T omega_max_rad_s = T(4.0);
+  T sigma2 = T(0);                // accelerometer σn², removed from S_a before ÷ ω⁴
+  T spectrum_time_constant_s = T(600);
+  T estimate_time_constant_s = T(60);
+  T band_low = T(0.5), band_high = T(3.0);  // Ap band, in units of ωp
+  T hysteresis = T(1.5);
+  T peak_smoothing = T(0.06);  // relative half-width of the spectral smoothing window
+  T calm_amplitude_m = T(0.05);
+  int settling_spectra = 6;
+  T default_omega_p_rad_s = T(0.63);
+  T default_amplitude_m = T(1);
+  AmplitudeMethod amplitude_method = AmplitudeMethod::band_moment;
+};
+
+template <class T, std::size_t N = 2048>
+class SeaStateEstimator {
+ public:
+  explicit SeaStateEstimator(const SeaStateOptions<T>& o = {}) noexcept : o_(o) { reset(); }
+
+  void reset() noexcept {
+    decimation_ = std::size_t(std::lround(o_.sample_rate_hz / o_.analysis_rate_hz));
+    if (decimation_ < 1) decimation_ = 1;
+    dt_ = T(decimation_) / o_.sample_rate_hz;
+    design_anti_alias();
+    for (auto& s : aa_state_) s = {T(0), T(0)};
+    buffer_.fill(T(0));
+    spectrum_.fill(T(0));
+    count_ = phase_ = since_update_ = 0;
+    spectra_ = 0;
+    omega_p_ = o_.default_omega_p_rad_s;
+    amplitude_ = o_.default_amplitude_m;
+    tracked_ = T(0);
+    status_ = sea_state_settling;
+    have_good_ = false;
+  }
+
+  // One raw sample (gravity removed). Returns true when a new estimate was published.
+  bool add(T acceleration) noexcept {
+    T y = acceleration;
+    for (int s = 0; s < 2; ++s) {  // direct form II transposed biquads
+      const Biquad& c = aa_[s];
+      const T out = c.b0 * y + aa_state_[s][0];
+      aa_state_[s][0] = c.b1 * y - c.a1 * out + aa_state_[s][1];
+      aa_state_[s][1] = c.b2 * y - c.a2 * out;
+      y = out;
+    }
+    if (++phase_ < decimation_) return false;
+    phase_ = 0;
+    buffer_[count_ % N] = y;
+    ++count_;
+    if (count_ < N || ++since_update_ < o_.update_every) return false;
+    since_update_ = 0;
+    update();
+    return true;
+  }
+
+  T omega_p_rad_s() const noexcept { return omega_p_; }
+  T amplitude_m() const noexcept { return amplitude_; }
+  unsigned status() const noexcept { return status_; }
+  // Heave PSD bin k (k < N/2) at ω = k·Δω, for inspection and tests.
+  T heave_spectrum(std::size_t k) const noexcept { return heave_psd(k); }
+  T bin_width_rad_s() const noexcept { return T(2) * T(M_PI) / (T(N) * dt_); }
+
+ private:
+  struct Biquad {
+    T b0, b1, b2, a1, a2;
+  };
+
+  void design_anti_alias() noexcept {
+    // Butterworth 4th order at 0.3 × the analysis rate, bilinear with prewarping.
+    const T fc = T(0.3) * o_.analysis_rate_hz, K = std::tan(T(M_PI) * fc / o_.sample_rate_hz);
+    const T q[2] = {T(0.54119610014619698), T(1.3065629648763766)};  // 1/(2 cos(π/8)), 1/(2 cos(3π/8))
+    for (int s = 0; s < 2; ++s) {
+      const T norm = T(1) / (T(1) + K / q[s] + K * K);
+      aa_[s] = {K * K * norm, T(2) * K * K * norm, K * K * norm, T(2) * (K * K - T(1)) * norm,
+                (T(1) - K / q[s] + K * K) * norm};
+    }
+  }
+
+  T heave_psd(std::size_t k) const noexcept {
+    const T w = T(k) * bin_width_rad_s();
+    if (k == 0 || w < o_.omega_min_rad_s) return T(0);
+    const T excess = spectrum_[k] - o_.sigma2 / T(M_PI);
+    return excess > T(0) ? excess / (w * w * w * w) : T(0);
+  }
+
+  // Triangular average of S_η over ±smoothing·ω: a proportional window, as wide in
+  // relative terms for a 4 s sea as for a 20 s swell.
+  T smoothed_psd(std::size_t k) const noexcept {
+    const std::size_t half = std::size_t(o_.peak_smoothing * T(k)) + 1;
+    T sum = T(0), weights = T(0);
+    for (std::size_t j = k > half ? k - half : 1; j <= k + half && j < N / 2; ++j) {
+      const T weight = T(half + 1) - std::fabs(T(j) - T(k));
+      sum += weight * heave_psd(j);
+      weights += weight;
+    }
+    return sum / weights;
+  }
+
+  T band_energy(T center) const noexcept {
+    const T dw = bin_width_rad_s();
+    T m0 = T(0);
+    for (std::size_t k = 1; k < N / 2; ++k) {
+      const T w = T(k) * dw;
+      if (w >= T(0.75) * center && w <= T(1.33) * center) m0 += heave_psd(k) * dw;
+    }
+    return m0;
+  }
+
+  void update() noexcept {
+    // Hann-windowed periodogram → one-sided acceleration PSD per rad/s, averaged.
+    T window_power = T(0);
+    for (std::size_t i = 0; i < N; ++i) {
+      const T w = T(0.5) - T(0.5) * std::cos(T(2) * T(M_PI) * T(i) / T(N));
+      fft_[i] = std::complex<T>(w * buffer_[(count_ + i) % N], T(0));
+      window_power += w * w;
+    }
+    fft_in_place(fft_);
+    const T alpha = spectra_ == 0 ? T(1) : std::fmin(T(1), T(o_.update_every) * dt_ / o_.spectrum_time_constant_s);
+    const T scale = dt_ / (T(M_PI) * window_power);
+    for (std::size_t k = 0; k < N / 2; ++k) {
+      const T p = scale * std::norm(fft_[k]);
+      spectrum_[k] += alpha * (p - spectrum_[k]);
+    }
+    ++spectra_;
+
+    // The highest maximum of the heave spectrum within the search band.
+    const T dw = bin_width_rad_s();
+    std::size_t best = 0;
+    for (std::size_t k = 2; k + 1 < N / 2; ++k) {
+      const T w = T(k) * dw;
+      if (w < o_.omega_min_rad_s || w > o_.omega_max_rad_s) continue;
+      if (smoothed_psd(k) > (best ? smoothed_psd(best) : T(0))) best = k;
+    }
+    if (best < 2) return hold_calm();
+    const T best_energy = band_energy(T(best) * dw);
+    T peak = T(best) * dw;
+    const T l0 = std::log(smoothed_psd(best - 1) + T(1e-30)), l1 = std::log(smoothed_psd(best) + T(1e-30)),
+            l2 = std::log(smoothed_psd(best + 1) + T(1e-30));
+    const T curvature = l0 - T(2) * l1 + l2;
+    if (curvature < T(0)) peak += dw * std::fmax(T(-0.5), std::fmin(T(0.5), T(0.5) * (l0 - l2) / curvature));
+    // Hysteresis: stay with the tracked peak unless the new one is clearly more energetic.
+    if (tracked_ > T(0) && std::fabs(peak - tracked_) > T(0.2) * tracked_ &&
+        best_energy < o_.hysteresis * band_energy(tracked_))
+      peak = refine_near(tracked_);
+    tracked_ = peak;
+
+    T amplitude;
+    if (o_.amplitude_method == AmplitudeMethod::printed_eq14) {
+      T sum = T(0);  // eq. (14): Ap = √(2/N Σ a_j² / ωp⁴)
+      for (std::size_t i = 0; i < N; ++i) sum += buffer_[i] * buffer_[i];
+      amplitude = std::sqrt(T(2) * sum / T(N)) / (peak * peak);
+    } else {
+      T m0 = T(0);
+      for (std::size_t k = 1; k < N / 2; ++k) {
+        const T w = T(k) * dw;
+        if (w >= o_.band_low * peak && w <= o_.band_high * peak) m0 += heave_psd(k) * dw;
+      }
+      amplitude = std::sqrt(T(2) * m0);
+    }
+    if (!(amplitude >= o_.calm_amplitude_m) || !std::isfinite(peak)) return hold_calm();
+
+    if (spectra_ < o_.settling_spectra) {
+      status_ = sea_state_settling;
+      omega_p_ = peak;  // follow the raw estimate until settled, then smooth
+      amplitude_ = amplitude;
+      return;
+    }
+    const T beta = have_good_ ? std::fmin(T(1), T(o_.update_every) * dt_ / o_.estimate_time_constant_s) : T(1);
+    omega_p_ += beta * (peak - omega_p_);
+    amplitude_ += beta * (amplitude - amplitude_);
+    have_good_ = true;
+    status_ = sea_state_ok;
+  }
+
+  T refine_near(T center) const noexcept {
+    const T dw = bin_width_rad_s();
+    std::size_t k = std::size_t(std::lround(center / dw));
+    for (std::size_t j = k > 3 ? k - 3 : 1; j <= k + 3 && j + 1 < N / 2; ++j)
+      if (smoothed_psd(j) > smoothed_psd(k)) k = j;
+    if (k < 2 || k + 1 >= N / 2) return center;
+    const T l0 = std::log(smoothed_psd(k - 1) + T(1e-30)), l1 = std::log(smoothed_psd(k) + T(1e-30)),
+            l2 = std::log(smoothed_psd(k + 1) + T(1e-30));
+    const T curvature = l0 - T(2) * l1 + l2;
+    T peak = T(k) * dw;
+    if (curvature < T(0)) peak += dw * std::fmax(T(-0.5), std::fmin(T(0.5), T(0.5) * (l0 - l2) / curvature));
+    return peak;
+  }
+
+  void hold_calm() noexcept {
+    status_ = sea_state_calm | (have_good_ ? 0u : sea_state_settling);
+  }
+
+  SeaStateOptions<T> o_;
+  std::size_t decimation_ = 1, count_ = 0, phase_ = 0, since_update_ = 0;
+  int spectra_ = 0;
+  T dt_ = T(0.25);
+  Biquad aa_[2]{};
+  std::array<T, 2> aa_state_[2]{};
+  std::array<T, N> buffer_{};
+  std::array<std::complex<T>, N> fft_{};
+  std::array<T, N / 2> spectrum_{};
+  T omega_p_ = T(0), amplitude_ = T(0), tracked_ = T(0);
+  unsigned status_ = sea_state_settling;
+  bool have_good_ = false;
+};
+
+}  // namespace heavekit::runtime

@@ -1,0 +1,97 @@
+// The runtime's sea-state estimator on synthetic seas.
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
+
+#include "heavekit/runtime/sea_state_estimator.h"
+#include "sea/spectra.h"
+#include "sea/synthesis.h"
+#include "test_support.h"
+
+using namespace heavekit;
+
+namespace {
+struct Estimate {
+  double omega_p, amplitude, truth_amplitude;
+  unsigned status;
+};
+
+Estimate run(const sea::SeaRecord& r, double sigma2 = 0.0, runtime::AmplitudeMethod method = runtime::AmplitudeMethod::band_moment) {
+  runtime::SeaStateOptions<double> o;
+  o.sample_rate_hz = r.sample_rate_hz;
+  o.sigma2 = sigma2;
+  o.amplitude_method = method;
+  runtime::SeaStateEstimator<double> estimator(o);
+  for (double a : r.acceleration_m_s2) estimator.add(a);
+  double m2 = 0.0;
+  for (double x : r.heave_m) m2 += x * x;
+  return {estimator.omega_p_rad_s(), estimator.amplitude_m(), std::sqrt(2.0 * m2 / r.heave_m.size()), estimator.status()};
+}
+}  // namespace
+
+// ωp of a finite record scatters around the spectrum's peak (180 waves in an hour of
+// 20 s swell): per sea state, the median over three seeds must be within 3 % and every
+// seed within 6 % (one 20 s swell seed reaches 5.2 %); Ap within 10 % of √2·std of that
+// record's heave, every seed. The symmetric spectral smoothing biases ωp by +1 to +2 % on
+// JONSWAP's asymmetric peak; that is inside the budget and noted for the estimator's tuning.
+TEST_CASE("ωp within 3 % of the JONSWAP peak and Ap within 10 % of √2·std(heave), Tp 4 to 20 s") {
+  for (double tp : {4.0, 8.0, 12.0, 20.0})
+    for (double hs : {1.0, 4.0}) {
+      const double wp = 2 * M_PI / tp;
+      std::vector<double> errors;
+      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        const auto record = sea::synthesize([&](double w) { return sea::jonswap(w, hs, wp); }, 0.5 * wp, 4 * wp, 3600.0,
+                                            20.0, seed * 1000 + static_cast<std::uint64_t>(tp * 10 + hs));
+        const Estimate e = run(record);
+        INFO("Tp " << tp << " Hs " << hs << " seed " << seed << ": ωp " << e.omega_p << " (true " << wp << "), Ap "
+                   << e.amplitude << " (true " << e.truth_amplitude << ")");
+        CHECK(e.status == runtime::sea_state_ok);
+        CHECK(std::abs(e.omega_p / wp - 1) < 0.06);
+        CHECK(std::abs(e.amplitude / e.truth_amplitude - 1) < 0.10);
+        errors.push_back(e.omega_p / wp - 1);
+      }
+      std::sort(errors.begin(), errors.end());
+      INFO("Tp " << tp << " Hs " << hs << " median ωp error " << errors[1]);
+      CHECK(std::abs(errors[1]) < 0.03);
+    }
+}
+
+TEST_CASE("calm sea: no clear heave, the estimator holds its defaults and says so") {
+  const auto record = sea::synthesize([](double w) { return sea::jonswap(w, 0.02, 0.63); }, 0.3, 2.5, 1800.0, 20.0, 5);
+  const Estimate e = run(record, 1e-4);
+  CHECK((e.status & runtime::sea_state_calm));
+  CHECK(e.omega_p == Approx(0.63));
+  CHECK(std::isfinite(e.amplitude));
+}
+
+TEST_CASE("bimodal sea: the estimate settles on the more energetic peak and does not flip") {
+  // Swell Hs 3 m at 14 s plus wind sea Hs 1.5 m at 6 s.
+  const double swell = 2 * M_PI / 14, wind = 2 * M_PI / 6;
+  const auto record = sea::synthesize(
+      [&](double w) { return sea::jonswap(w, 3.0, swell) + sea::jonswap(w, 1.5, wind); }, 0.2, 4.0, 3600.0, 20.0, 9);
+  runtime::SeaStateOptions<double> o;
+  o.sample_rate_hz = 20.0;
+  runtime::SeaStateEstimator<double> estimator(o);
+  int flips = 0;
+  double previous = 0.0;
+  for (std::size_t k = 0; k < record.acceleration_m_s2.size(); ++k) {
+    if (estimator.add(record.acceleration_m_s2[k]) && k > 20 * 1200) {
+      const double now = estimator.omega_p_rad_s();
+      if (previous > 0 && std::abs(now - previous) > 0.2 * previous) ++flips;
+      previous = now;
+    }
+  }
+  CHECK(std::abs(estimator.omega_p_rad_s() / swell - 1) < 0.05);
+  CHECK(flips == 0);
+}
+
+TEST_CASE("eq. (14) as printed overestimates Ap on a broadband sea") {
+  const double wp = 2 * M_PI / 10;
+  const auto record = sea::synthesize([&](double w) { return sea::pierson_moskowitz(w, 4.0, wp); }, 0.5 * wp, 5 * wp,
+                                      3600.0, 20.0, 3);
+  const Estimate band = run(record), printed = run(record, 0.0, runtime::AmplitudeMethod::printed_eq14);
+  WARN("Pierson-Moskowitz Hs 4 m, Tp 10 s: √2·std " << band.truth_amplitude << " m, band moment " << band.amplitude
+                                                    << " m, eq. (14) " << printed.amplitude << " m");
+  CHECK(std::abs(band.amplitude / band.truth_amplitude - 1) < 0.10);
+  CHECK(printed.amplitude > 1.3 * band.truth_amplitude);
+}
