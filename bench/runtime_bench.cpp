@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "heavekit/runtime/discrete_filter.h"
+#include "heavekit/runtime/sea_state_estimator.h"
 
 namespace {
 using namespace heavekit::runtime;
@@ -40,4 +41,18 @@ void BM_MakeCoefficients(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_MakeCoefficients);
+}  // namespace
+
+namespace {
+// The sea-state estimator's per-sample cost at 100 Hz, amortized over its FFTs (one
+// 2048-point FFT every 64 decimated samples, i.e. every 1600 input samples).
+void BM_SeaStateEstimatorAdd(benchmark::State& state) {
+  static heavekit::runtime::SeaStateEstimator<double> estimator;
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 0.01;
+    benchmark::DoNotOptimize(estimator.add(std::sin(0.63 * t)));
+  }
+}
+BENCHMARK(BM_SeaStateEstimatorAdd)->Iterations(3200000);
 }  // namespace

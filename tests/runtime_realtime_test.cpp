@@ -1,8 +1,8 @@
 // Real-time guarantees of the runtime, in a translation unit built with -fno-exceptions
 // -fno-rtti (tests/CMakeLists.txt): it includes the runtime headers and the generated
 // tables, replaces the global allocation functions with counting ones, and requires zero
-// heap allocations in coefficient computation, table interpolation and every per-sample
-// step (Drake's LimitMalloc idea). No test framework: frameworks allocate.
+// heap allocations in coefficient computation, table interpolation, the sea-state
+// estimator (FFTs included) and every per-sample step (Drake's LimitMalloc idea). No test framework: frameworks allocate.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +10,7 @@
 
 #include "../tables/heave_tables.hpp"
 #include "heavekit/runtime/design_table.h"
+#include "heavekit/runtime/sea_state_estimator.h"
 
 namespace {
 bool counting = false;
@@ -35,6 +36,9 @@ bool run_one(const char* name) {
   allocations = 0;
   const runtime::DesignTableView view = runtime::view_of<ht::Table>();
   runtime::DiscreteHeaveFilter<T> filter;
+  runtime::SeaStateOptions<T> sea_options;
+  static runtime::SeaStateEstimator<T> estimator;  // ~57 kB of fixed storage: static, not on the stack
+  estimator = runtime::SeaStateEstimator<T>(sea_options);
   runtime::FilterCoefficients<T> c = runtime::make_coefficients(runtime::FilterDesign<T>{}, T(0.01), T(0.63));
   T worst = T(0);
   bool finite = true;
@@ -46,11 +50,13 @@ bool run_one(const char* name) {
       if (!c.valid) finite = false;
     }
     const T u = T(-2.0 * 0.4 * std::sin(0.63 * k * 0.01));
+    estimator.add(u);
     const auto out = filter.step(c, u);
     worst = std::fmax(worst, std::fabs(out.heave_m));
     finite = finite && std::isfinite(out.heave_m);
   }
   counting = false;
+  finite = finite && std::isfinite(estimator.omega_p_rad_s()) && std::isfinite(estimator.amplitude_m());
   const bool ok = allocations == 0 && finite && filter.finite() && worst < T(100);
   std::printf("%s: %s (%ld heap allocations, output bounded by %g m)\n", name, ok ? "passed" : "FAILED", allocations,
               double(worst));

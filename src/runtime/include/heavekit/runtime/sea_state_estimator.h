@@ -60,6 +60,11 @@ class SeaStateEstimator {
     if (decimation_ < 1) decimation_ = 1;
     dt_ = T(decimation_) / o_.sample_rate_hz;
     design_anti_alias();
+    window_power_ = T(0);
+    for (std::size_t i = 0; i < N; ++i) {
+      window_[i] = T(0.5) - T(0.5) * std::cos(T(2) * T(M_PI) * T(i) / T(N));
+      window_power_ += window_[i] * window_[i];
+    }
     for (auto& s : aa_state_) s = {T(0), T(0)};
     buffer_.fill(T(0));
     spectrum_.fill(T(0));
@@ -115,11 +120,15 @@ class SeaStateEstimator {
     }
   }
 
-  T heave_psd(std::size_t k) const noexcept {
-    const T w = T(k) * bin_width_rad_s();
-    if (k == 0 || w < o_.omega_min_rad_s) return T(0);
-    const T excess = spectrum_[k] - o_.sigma2 / T(M_PI);
-    return excess > T(0) ? excess / (w * w * w * w) : T(0);
+  T heave_psd(std::size_t k) const noexcept { return heave_[k]; }
+
+  void compute_heave_psd() noexcept {
+    const T dw = bin_width_rad_s();
+    for (std::size_t k = 0; k < N / 2; ++k) {
+      const T w = T(k) * dw;
+      const T excess = spectrum_[k] - o_.sigma2 / T(M_PI);
+      heave_[k] = (k == 0 || w < o_.omega_min_rad_s || !(excess > T(0))) ? T(0) : excess / (w * w * w * w);
+    }
   }
 
   // Triangular average of S_η over ±smoothing·ω: a proportional window, as wide in
@@ -147,20 +156,16 @@ class SeaStateEstimator {
 
   void update() noexcept {
     // Hann-windowed periodogram → one-sided acceleration PSD per rad/s, averaged.
-    T window_power = T(0);
-    for (std::size_t i = 0; i < N; ++i) {
-      const T w = T(0.5) - T(0.5) * std::cos(T(2) * T(M_PI) * T(i) / T(N));
-      fft_[i] = std::complex<T>(w * buffer_[(count_ + i) % N], T(0));
-      window_power += w * w;
-    }
+    for (std::size_t i = 0; i < N; ++i) fft_[i] = std::complex<T>(window_[i] * buffer_[(count_ + i) % N], T(0));
     fft_in_place(fft_);
     const T alpha = spectra_ == 0 ? T(1) : std::fmin(T(1), T(o_.update_every) * dt_ / o_.spectrum_time_constant_s);
-    const T scale = dt_ / (T(M_PI) * window_power);
+    const T scale = dt_ / (T(M_PI) * window_power_);
     for (std::size_t k = 0; k < N / 2; ++k) {
       const T p = scale * std::norm(fft_[k]);
       spectrum_[k] += alpha * (p - spectrum_[k]);
     }
     ++spectra_;
+    compute_heave_psd();
 
     // The highest maximum of the heave spectrum within the search band.
     const T dw = bin_width_rad_s();
@@ -235,7 +240,9 @@ class SeaStateEstimator {
   T dt_ = T(0.25);
   Biquad aa_[2]{};
   std::array<T, 2> aa_state_[2]{};
-  std::array<T, N> buffer_{};
+  std::array<T, N> buffer_{}, window_{};
+  std::array<T, N / 2> heave_{};
+  T window_power_ = T(1);
   std::array<std::complex<T>, N> fft_{};
   std::array<T, N / 2> spectrum_{};
   T omega_p_ = T(0), amplitude_ = T(0), tracked_ = T(0);
