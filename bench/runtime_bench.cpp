@@ -56,3 +56,21 @@ void BM_SeaStateEstimatorAdd(benchmark::State& state) {
 }
 BENCHMARK(BM_SeaStateEstimatorAdd)->Iterations(3200000);
 }  // namespace
+
+#include "../tables/heave_tables.hpp"
+#include "heavekit/runtime/adaptive_heave_filter.h"
+
+namespace {
+// The whole adaptive filter per sample at 100 Hz (estimator, re-design on each estimate,
+// filter), amortized over its FFTs; compare with BM_DiscreteHeaveFilterStep<double>.
+void BM_AdaptiveHeaveFilterStep(benchmark::State& state) {
+  using namespace heavekit::runtime;
+  static AdaptiveHeaveFilter<double> filter(view_of<heavekit::tables::Table>(), AdaptiveOptions<double>{});
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 0.01;
+    benchmark::DoNotOptimize(filter.step(9.80665 - 1.2 * std::sin(0.63 * t)));
+  }
+}
+BENCHMARK(BM_AdaptiveHeaveFilterStep)->Iterations(3200000);
+}  // namespace

@@ -24,6 +24,7 @@ add_dependencies(cli_test heavekit)
 heavekit_test(table_header_test)
 heavekit_test(runtime_filter_test)
 heavekit_test(sea_state_test)
+heavekit_test(adaptive_test)
 # The generated header must compile alone under the strictest warnings.
 target_compile_options(table_header_test PRIVATE -Wall -Wextra -Wpedantic -Werror)
 if(HEAVEKIT_SANITIZE)

@@ -2,7 +2,7 @@
 // -fno-rtti (tests/CMakeLists.txt): it includes the runtime headers and the generated
 // tables, replaces the global allocation functions with counting ones, and requires zero
 // heap allocations in coefficient computation, table interpolation, the sea-state
-// estimator (FFTs included) and every per-sample step (Drake's LimitMalloc idea). No test framework: frameworks allocate.
+// estimator (FFTs included), the adaptive filter (with rejected samples) and every per-sample step (Drake's LimitMalloc idea). No test framework: frameworks allocate.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +10,7 @@
 
 #include "../tables/heave_tables.hpp"
 #include "heavekit/runtime/design_table.h"
+#include "heavekit/runtime/adaptive_heave_filter.h"
 #include "heavekit/runtime/sea_state_estimator.h"
 
 namespace {
@@ -39,6 +40,8 @@ bool run_one(const char* name) {
   runtime::SeaStateOptions<T> sea_options;
   static runtime::SeaStateEstimator<T> estimator;  // ~57 kB of fixed storage: static, not on the stack
   estimator = runtime::SeaStateEstimator<T>(sea_options);
+  static runtime::AdaptiveHeaveFilter<T> adaptive(view, runtime::AdaptiveOptions<T>{});
+  adaptive = runtime::AdaptiveHeaveFilter<T>(view, runtime::AdaptiveOptions<T>{});
   runtime::FilterCoefficients<T> c = runtime::make_coefficients(runtime::FilterDesign<T>{}, T(0.01), T(0.63));
   T worst = T(0);
   bool finite = true;
@@ -51,6 +54,9 @@ bool run_one(const char* name) {
     }
     const T u = T(-2.0 * 0.4 * std::sin(0.63 * k * 0.01));
     estimator.add(u);
+    const T a_z = (k % 5000 == 17) ? T(NAN) : u + T(9.80665);  // a bad sample now and then
+    const auto adapted = adaptive.step(a_z);
+    finite = finite && std::isfinite(adapted.heave_m);
     const auto out = filter.step(c, u);
     worst = std::fmax(worst, std::fabs(out.heave_m));
     finite = finite && std::isfinite(out.heave_m);

@@ -155,6 +155,9 @@ class DiscreteHeaveFilter {
   }
 
   HeaveOutput<T> output() const noexcept { return {x_.value, v_.value}; }
+  // The low-pass part of the input, ωc²/D · u: the filter's running estimate of bias plus
+  // residual gravity. Feeding it back as the input makes the filter coast.
+  T input_lowpass() const noexcept { return l_.value; }
   bool finite() const noexcept {
     return std::isfinite(l_.value) && std::isfinite(b_.value) && std::isfinite(q_.value) && std::isfinite(x_.value) &&
            std::isfinite(v_.value);

@@ -1,0 +1,128 @@
+#pragma once
+// The adaptive heave filter of Fig. 4: one call per acceleration sample (earth frame,
+// gravity included, as in eq. 2) returns heave, heave rate and a status word.
+//
+//   a_z ─► − g ─► sample check ─┬─► sea-state estimator ─► table lookup ─► coefficients
+//                               └─────────────────────────► discrete filter ─► heave
+//
+// Bad samples (NaN, ±Inf, |a_z − g| beyond saturation_m_s2) are rejected: the input is held
+// at the filter's own low-pass estimate (bias plus residual gravity), so the heave estimate
+// coasts on its dynamics instead of integrating a held acceleration; each is counted, and
+// more than gap_limit_samples in a row raise `heave_gap` until good samples return. A new
+// sea-state estimate re-designs the filter through the tables; a design that yields invalid
+// coefficients is refused and the previous one kept. No heap, no exceptions.
+#include <cmath>
+#include <cstddef>
+
+#include "heavekit/runtime/design_table.h"
+#include "heavekit/runtime/discrete_filter.h"
+#include "heavekit/runtime/sea_state_estimator.h"
+
+namespace heavekit::runtime {
+
+enum HeaveStatus : unsigned {
+  heave_ok = 0,
+  heave_settling = 1u << 0,         // sea state still settling, or the filter within its settling time
+  heave_calm_sea = 1u << 1,         // no clear heave: the last good sea state is held
+  heave_out_of_table = 1u << 2,     // the sea state lies outside the tables: clamped to their edge
+  heave_sample_rejected = 1u << 3,  // this sample was NaN, infinite or saturated
+  heave_gap = 1u << 4,              // more than gap_limit_samples rejected in a row
+  heave_design_refused = 1u << 5,   // the last looked-up design was invalid; the previous one is kept
+};
+
+template <class T>
+struct AdaptiveOptions {
+  T sample_rate_hz = T(100);
+  T gravity_m_s2 = T(9.80665);    // nominal g, subtracted before filtering
+  T saturation_m_s2 = T(50);      // |a_z − g| beyond this is rejected
+  std::size_t gap_limit_samples = 100;
+  FilterFamily family = FilterFamily::pole_zero;
+  T sigma2 = T(1e-4);             // the IMU's σn² [(m/s²)²·s], a table axis
+  T settling_cycles = T(16);      // the filter counts as settling for settling_cycles/ωc after (re)start
+  SeaStateOptions<T> sea;         // sample_rate_hz and sigma2 are taken from above
+};
+
+template <class T>
+struct AdaptiveOutput {
+  T heave_m = T(0);
+  T heave_rate_m_s = T(0);
+  unsigned status = heave_settling;
+};
+
+template <class T, std::size_t N = 2048>
+class AdaptiveHeaveFilter {
+ public:
+  AdaptiveHeaveFilter(const DesignTableView& table, const AdaptiveOptions<T>& options) noexcept
+      : table_(table), o_(options) {
+    o_.sea.sample_rate_hz = o_.sample_rate_hz;
+    o_.sea.sigma2 = o_.sigma2;
+    reset();
+  }
+
+  void reset() noexcept {
+    estimator_ = SeaStateEstimator<T, N>(o_.sea);
+    filter_.reset();
+    rejected_ = consecutive_ = 0;
+    samples_since_start_ = 0;
+    refused_ = false;
+    redesign(o_.sea.default_omega_p_rad_s, o_.sea.default_amplitude_m);
+  }
+
+  AdaptiveOutput<T> step(T a_z) noexcept {
+    T u = a_z - o_.gravity_m_s2;
+    unsigned status = 0;
+    if (!std::isfinite(u) || std::fabs(u) > o_.saturation_m_s2) {
+      ++rejected_;
+      ++consecutive_;
+      u = filter_.input_lowpass();
+      status |= heave_sample_rejected;
+      if (consecutive_ > o_.gap_limit_samples) status |= heave_gap;
+    } else {
+      consecutive_ = 0;
+    }
+    if (estimator_.add(u)) redesign(estimator_.omega_p_rad_s(), estimator_.amplitude_m());
+    HeaveOutput<T> out = filter_.step(coefficients_, u);
+    if (!std::isfinite(out.heave_m) || !std::isfinite(out.heave_rate_m_s)) {  // last-resort guard
+      filter_.reset();
+      samples_since_start_ = 0;
+      out = {T(0), T(0)};
+    }
+    ++samples_since_start_;
+    const unsigned sea = estimator_.status();
+    if ((sea & sea_state_settling) ||
+        T(samples_since_start_) < o_.settling_cycles / design_.omega_c_rad_s * o_.sample_rate_hz)
+      status |= heave_settling;
+    if (sea & sea_state_calm) status |= heave_calm_sea;
+    if (lookup_status_ != lookup_ok) status |= heave_out_of_table;
+    if (refused_) status |= heave_design_refused;
+    return {out.heave_m, out.heave_rate_m_s, status};
+  }
+
+  std::size_t rejected_samples() const noexcept { return rejected_; }
+  T omega_p_rad_s() const noexcept { return estimator_.omega_p_rad_s(); }
+  T amplitude_m() const noexcept { return estimator_.amplitude_m(); }
+  const FilterDesign<T>& design() const noexcept { return design_; }
+
+ private:
+  void redesign(T omega_p, T amplitude) noexcept {
+    const TableLookup<T> looked_up = lookup_design(table_, o_.family, omega_p, amplitude, o_.sigma2);
+    const FilterCoefficients<T> c = make_coefficients(looked_up.design, T(1) / o_.sample_rate_hz, omega_p);
+    refused_ = !c.valid;
+    if (!c.valid) return;
+    design_ = looked_up.design;
+    coefficients_ = c;
+    lookup_status_ = looked_up.status;
+  }
+
+  DesignTableView table_;
+  AdaptiveOptions<T> o_;
+  SeaStateEstimator<T, N> estimator_;
+  DiscreteHeaveFilter<T> filter_;
+  FilterDesign<T> design_;
+  FilterCoefficients<T> coefficients_;
+  unsigned lookup_status_ = lookup_ok;
+  std::size_t rejected_ = 0, consecutive_ = 0, samples_since_start_ = 0;
+  bool refused_ = false;
+};
+
+}  // namespace heavekit::runtime
