@@ -2,6 +2,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <vector>
 
 #include "heavekit/runtime/discrete_filter.h"
 #include "heavekit/runtime/sea_state_estimator.h"
@@ -46,13 +47,21 @@ BENCHMARK(BM_MakeCoefficients);
 namespace {
 // The sea-state estimator's per-sample cost at 100 Hz, amortized over its FFTs (one
 // 2048-point FFT every 64 decimated samples, i.e. every 1600 input samples).
+// A precomputed input (no libm call inside the timed loop, like the bare cascade's).
+const std::vector<double>& wave_input() {
+  static const std::vector<double> input = [] {
+    std::vector<double> v(1 << 16);
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = -1.2 * std::sin(0.63 * 0.01 * double(k));
+    return v;
+  }();
+  return input;
+}
+
 void BM_SeaStateEstimatorAdd(benchmark::State& state) {
   static heavekit::runtime::SeaStateEstimator<double> estimator;
-  double t = 0.0;
-  for (auto _ : state) {
-    t += 0.01;
-    benchmark::DoNotOptimize(estimator.add(std::sin(0.63 * t)));
-  }
+  const auto& input = wave_input();
+  std::size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(estimator.add(input[k++ & 0xffff]));
 }
 BENCHMARK(BM_SeaStateEstimatorAdd)->Iterations(3200000);
 }  // namespace
@@ -66,11 +75,9 @@ namespace {
 void BM_AdaptiveHeaveFilterStep(benchmark::State& state) {
   using namespace heavekit::runtime;
   static AdaptiveHeaveFilter<double> filter(view_of<heavekit::tables::Table>(), AdaptiveOptions<double>{});
-  double t = 0.0;
-  for (auto _ : state) {
-    t += 0.01;
-    benchmark::DoNotOptimize(filter.step(9.80665 - 1.2 * std::sin(0.63 * t)));
-  }
+  const auto& input = wave_input();
+  std::size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(filter.step(9.80665 + input[k++ & 0xffff]));
 }
 BENCHMARK(BM_AdaptiveHeaveFilterStep)->Iterations(3200000);
 }  // namespace

@@ -1,10 +1,5 @@
 # The runtime: header-only, standard library only. Never depends on the design side.
-add_library(heavekit_runtime INTERFACE)
-add_library(heavekit::runtime ALIAS heavekit_runtime)
-target_include_directories(heavekit_runtime INTERFACE
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/runtime/include>
-  $<INSTALL_INTERFACE:include>)
-target_compile_features(heavekit_runtime INTERFACE cxx_std_17)
+add_subdirectory(runtime)
 # The design side: transfer functions, variances, laws, optimization, sweep, codegen.
 add_library(heavekit_design STATIC
   core/polynomial.cpp

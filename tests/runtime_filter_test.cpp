@@ -207,3 +207,19 @@ TEST_CASE("lookups outside the table clamp to its edges and say so") {
   CHECK((nan.status & runtime::omega_p_out_of_range));
   CHECK(std::isfinite(nan.design.omega_c_rad_s));
 }
+
+#include "heavekit/runtime/fft.h"
+
+TEST_CASE("the runtime FFT equals a direct DFT") {
+  std::array<std::complex<double>, 64> x{};
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (auto& v : x) v = {n(rng), n(rng)};
+  auto X = x;
+  runtime::fft_in_place(X);
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    std::complex<double> direct = 0.0;
+    for (std::size_t j = 0; j < x.size(); ++j) direct += x[j] * std::exp(std::complex<double>(0, -2 * M_PI * double(j * k) / 64));
+    CHECK(std::abs(X[k] - direct) < 1e-12);
+  }
+}

@@ -16,16 +16,21 @@ void fft_in_place(std::array<std::complex<T>, N>& x) noexcept {
     j ^= bit;
     if (i < j) std::swap(x[i], x[j]);
   }
+  // Products written out in real arithmetic: std::complex's operator* goes through the
+  // NaN-checking __muldc3 unless compiled with -ffast-math, several times slower.
   for (std::size_t len = 2; len <= N; len <<= 1) {
     const T angle = T(-2) * T(M_PI) / T(len);
-    const std::complex<T> step(std::cos(angle), std::sin(angle));
+    const T step_re = std::cos(angle), step_im = std::sin(angle);
     for (std::size_t start = 0; start < N; start += len) {
-      std::complex<T> w(1, 0);
+      T w_re = T(1), w_im = T(0);
       for (std::size_t k = 0; k < len / 2; ++k) {
-        const std::complex<T> a = x[start + k], b = x[start + k + len / 2] * w;
-        x[start + k] = a + b;
-        x[start + k + len / 2] = a - b;
-        w *= step;
+        const std::complex<T> a = x[start + k], c = x[start + k + len / 2];
+        const T b_re = c.real() * w_re - c.imag() * w_im, b_im = c.real() * w_im + c.imag() * w_re;
+        x[start + k] = {a.real() + b_re, a.imag() + b_im};
+        x[start + k + len / 2] = {a.real() - b_re, a.imag() - b_im};
+        const T next_re = w_re * step_re - w_im * step_im;
+        w_im = w_re * step_im + w_im * step_re;
+        w_re = next_re;
       }
     }
   }

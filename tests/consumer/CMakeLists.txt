@@ -1,0 +1,12 @@
+# An outside project using the runtime, both ways (tests/consumer/run.sh drives it).
+cmake_minimum_required(VERSION 3.18)
+project(heavekit_consumer LANGUAGES CXX)
+if(HEAVEKIT_RUNTIME_SOURCE)
+  add_subdirectory(${HEAVEKIT_RUNTIME_SOURCE} heavekit_runtime)
+else()
+  find_package(heavekit_runtime REQUIRED)
+endif()
+add_executable(consumer main.cpp)
+target_include_directories(consumer PRIVATE ${HEAVEKIT_TABLES_DIR})
+target_link_libraries(consumer PRIVATE heavekit::runtime)
+target_compile_options(consumer PRIVATE -Wall -Wextra -Wpedantic -Werror -fno-exceptions -fno-rtti)
