@@ -223,3 +223,22 @@ TEST_CASE("the runtime FFT equals a direct DFT") {
     CHECK(std::abs(X[k] - direct) < 1e-12);
   }
 }
+
+TEST_CASE("the real-input FFT power equals a direct DFT's") {
+  std::array<double, 128> x{};
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (auto& v : x) v = n(rng);
+  std::array<std::complex<double>, 64> work{};
+  std::array<double, 64> c{}, s{}, power{};
+  for (std::size_t k = 0; k < 64; ++k) {
+    c[k] = std::cos(2 * M_PI * double(k) / 128);
+    s[k] = std::sin(2 * M_PI * double(k) / 128);
+  }
+  runtime::real_fft_power(x, work, c, s, power);
+  for (std::size_t k = 0; k < 64; ++k) {
+    std::complex<double> direct = 0.0;
+    for (std::size_t j = 0; j < 128; ++j) direct += x[j] * std::exp(std::complex<double>(0, -2 * M_PI * double(j * k) / 128));
+    CHECK(std::abs(power[k] - std::norm(direct)) < 1e-10 * (1 + std::norm(direct)));
+  }
+}

@@ -36,4 +36,26 @@ void fft_in_place(std::array<std::complex<T>, N>& x) noexcept {
   }
 }
 
+// |X[k]|², k < N/2, of the DFT of N real samples, by one complex FFT of N/2 points:
+// z[n] = x[2n] + i x[2n+1], then X[k] = E[k] + e^{−2πik/N} O[k] with
+// E[k] = (Z[k] + Z*[N/2−k])/2 and O[k] = (Z[k] − Z*[N/2−k])/(2i).
+// `work` is scratch of N/2 points; cos_table/sin_table hold cos, sin(2πk/N) for k < N/2.
+template <class T, std::size_t N>
+void real_fft_power(const std::array<T, N>& x, std::array<std::complex<T>, N / 2>& work,
+                    const std::array<T, N / 2>& cos_table, const std::array<T, N / 2>& sin_table,
+                    std::array<T, N / 2>& power) noexcept {
+  constexpr std::size_t H = N / 2;
+  for (std::size_t n = 0; n < H; ++n) work[n] = {x[2 * n], x[2 * n + 1]};
+  fft_in_place(work);
+  for (std::size_t k = 0; k < H; ++k) {
+    const std::complex<T> zk = work[k], zc = std::conj(work[k == 0 ? 0 : H - k]);
+    const T e_re = (zk.real() + zc.real()) / 2, e_im = (zk.imag() + zc.imag()) / 2;
+    const T d_re = (zk.real() - zc.real()) / 2, d_im = (zk.imag() - zc.imag()) / 2;
+    const T o_re = d_im, o_im = -d_re;  // d / i
+    const T c = cos_table[k], s = -sin_table[k];  // e^{−2πik/N}
+    const T x_re = e_re + c * o_re - s * o_im, x_im = e_im + c * o_im + s * o_re;
+    power[k] = x_re * x_re + x_im * x_im;
+  }
+}
+
 }  // namespace heavekit::runtime

@@ -34,7 +34,7 @@ template <class T>
 struct SeaStateOptions {
   T sample_rate_hz = T(100);
   T analysis_rate_hz = T(4);
-  std::size_t update_every = 64;  // decimated samples between spectra (16 s at 4 Hz)
+  std::size_t update_every = 128;  // decimated samples between spectra (32 s at 4 Hz)
   T omega_min_rad_s = T(0.2);     // low-frequency floor of the peak search
   T omega_max_rad_s = T(4.0);
   T sigma2 = T(0);                // accelerometer σn², removed from S_a before ÷ ω⁴
@@ -64,6 +64,10 @@ class SeaStateEstimator {
     for (std::size_t i = 0; i < N; ++i) {
       window_[i] = T(0.5) - T(0.5) * std::cos(T(2) * T(M_PI) * T(i) / T(N));
       window_power_ += window_[i] * window_[i];
+    }
+    for (std::size_t k = 0; k < N / 2; ++k) {
+      cos_[k] = std::cos(T(2) * T(M_PI) * T(k) / T(N));
+      sin_[k] = std::sin(T(2) * T(M_PI) * T(k) / T(N));
     }
     for (auto& s : aa_state_) s = {T(0), T(0)};
     buffer_.fill(T(0));
@@ -156,12 +160,12 @@ class SeaStateEstimator {
 
   void update() noexcept {
     // Hann-windowed periodogram → one-sided acceleration PSD per rad/s, averaged.
-    for (std::size_t i = 0; i < N; ++i) fft_[i] = std::complex<T>(window_[i] * buffer_[(count_ + i) % N], T(0));
-    fft_in_place(fft_);
+    for (std::size_t i = 0; i < N; ++i) windowed_[i] = window_[i] * buffer_[(count_ + i) % N];
+    real_fft_power(windowed_, fft_, cos_, sin_, power_);
     const T alpha = spectra_ == 0 ? T(1) : std::fmin(T(1), T(o_.update_every) * dt_ / o_.spectrum_time_constant_s);
     const T scale = dt_ / (T(M_PI) * window_power_);
     for (std::size_t k = 0; k < N / 2; ++k) {
-      const T p = scale * std::norm(fft_[k]);
+      const T p = scale * power_[k];
       spectrum_[k] += alpha * (p - spectrum_[k]);
     }
     ++spectra_;
@@ -243,7 +247,9 @@ class SeaStateEstimator {
   std::array<T, N> buffer_{}, window_{};
   std::array<T, N / 2> heave_{};
   T window_power_ = T(1);
-  std::array<std::complex<T>, N> fft_{};
+  std::array<T, N> windowed_{};
+  std::array<std::complex<T>, N / 2> fft_{};
+  std::array<T, N / 2> cos_{}, sin_{}, power_{};
   std::array<T, N / 2> spectrum_{};
   T omega_p_ = T(0), amplitude_ = T(0), tracked_ = T(0);
   unsigned status_ = sea_state_settling;
