@@ -89,9 +89,7 @@ class AdaptiveHeaveFilter {
     }
     ++samples_since_start_;
     const unsigned sea = estimator_.status();
-    if ((sea & sea_state_settling) ||
-        T(samples_since_start_) < o_.settling_cycles / design_.omega_c_rad_s * o_.sample_rate_hz)
-      status |= heave_settling;
+    if ((sea & sea_state_settling) || T(samples_since_start_) < settling_samples_) status |= heave_settling;
     if (sea & sea_state_calm) status |= heave_calm_sea;
     if (lookup_status_ != lookup_ok) status |= heave_out_of_table;
     if (refused_) status |= heave_design_refused;
@@ -111,6 +109,7 @@ class AdaptiveHeaveFilter {
     if (!c.valid) return;
     design_ = looked_up.design;
     coefficients_ = c;
+    settling_samples_ = o_.settling_cycles / design_.omega_c_rad_s * o_.sample_rate_hz;
     lookup_status_ = looked_up.status;
   }
 
@@ -121,6 +120,7 @@ class AdaptiveHeaveFilter {
   FilterDesign<T> design_;
   FilterCoefficients<T> coefficients_;
   unsigned lookup_status_ = lookup_ok;
+  T settling_samples_ = T(1e30);  // until a valid design exists
   std::size_t rejected_ = 0, consecutive_ = 0, samples_since_start_ = 0;
   bool refused_ = false;
 };

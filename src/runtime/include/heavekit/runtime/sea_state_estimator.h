@@ -104,8 +104,6 @@ class SeaStateEstimator {
   T omega_p_rad_s() const noexcept { return omega_p_; }
   T amplitude_m() const noexcept { return amplitude_; }
   unsigned status() const noexcept { return status_; }
-  // Heave PSD bin k (k < N/2) at ω = k·Δω, for inspection and tests.
-  T heave_spectrum(std::size_t k) const noexcept { return heave_psd(k); }
   T bin_width_rad_s() const noexcept { return T(2) * T(M_PI) / (T(N) * dt_); }
 
  private:
@@ -181,11 +179,7 @@ class SeaStateEstimator {
     }
     if (best < 2) return hold_calm();
     const T best_energy = band_energy(T(best) * dw);
-    T peak = T(best) * dw;
-    const T l0 = std::log(smoothed_psd(best - 1) + T(1e-30)), l1 = std::log(smoothed_psd(best) + T(1e-30)),
-            l2 = std::log(smoothed_psd(best + 1) + T(1e-30));
-    const T curvature = l0 - T(2) * l1 + l2;
-    if (curvature < T(0)) peak += dw * std::fmax(T(-0.5), std::fmin(T(0.5), T(0.5) * (l0 - l2) / curvature));
+    T peak = refined_peak(best);
     // Hysteresis: stay with the tracked peak unless the new one is clearly more energetic.
     if (tracked_ > T(0) && std::fabs(peak - tracked_) > T(0.2) * tracked_ &&
         best_energy < o_.hysteresis * band_energy(tracked_))
@@ -220,18 +214,24 @@ class SeaStateEstimator {
     status_ = sea_state_ok;
   }
 
-  T refine_near(T center) const noexcept {
+  // The peak between bins: a parabola through log S at bins k − 1, k, k + 1.
+  T refined_peak(std::size_t k) const noexcept {
     const T dw = bin_width_rad_s();
-    std::size_t k = std::size_t(std::lround(center / dw));
-    for (std::size_t j = k > 3 ? k - 3 : 1; j <= k + 3 && j + 1 < N / 2; ++j)
-      if (smoothed_psd(j) > smoothed_psd(k)) k = j;
-    if (k < 2 || k + 1 >= N / 2) return center;
     const T l0 = std::log(smoothed_psd(k - 1) + T(1e-30)), l1 = std::log(smoothed_psd(k) + T(1e-30)),
             l2 = std::log(smoothed_psd(k + 1) + T(1e-30));
     const T curvature = l0 - T(2) * l1 + l2;
     T peak = T(k) * dw;
     if (curvature < T(0)) peak += dw * std::fmax(T(-0.5), std::fmin(T(0.5), T(0.5) * (l0 - l2) / curvature));
     return peak;
+  }
+
+  // The highest smoothed bin within ±3 bins of `center`, refined.
+  T refine_near(T center) const noexcept {
+    std::size_t k = std::size_t(std::lround(center / bin_width_rad_s()));
+    for (std::size_t j = k > 3 ? k - 3 : 1; j <= k + 3 && j + 1 < N / 2; ++j)
+      if (smoothed_psd(j) > smoothed_psd(k)) k = j;
+    if (k < 2 || k + 1 >= N / 2) return center;
+    return refined_peak(k);
   }
 
   void hold_calm() noexcept {
