@@ -166,3 +166,15 @@ TEST_CASE("the README's runtime example is the one compiled as a test") {
   const std::string block = example.substr(b + begin.size(), e - b - begin.size()) + "}\n";
   CHECK(readme.find("```cpp\n" + block + "```") != std::string::npos);
 }
+
+TEST_CASE("response --tune-at designs the phase corrections by (19), (20) and (25), as in Fig. 5") {
+  const auto ll = nlohmann::json::parse(
+      run_cli("response --filter lead-lag --omega-c 0.08 --tune-at 0.63 --from 0.63 --to 0.64 --points 2 --json").out);
+  CHECK(ll["rel_error"][0].get<double>() < 1e-12);  // the error vanishes at ωp
+  const auto zd = nlohmann::json::parse(
+      run_cli("response --filter zero-displacement --omega-c 0.08 --tune-at 0.63 --from 0.63 --to 0.64 --points 2 --json").out);
+  const double wc = 0.08, wp = 0.63;  // the corrected (26): ωc²|4ωp² − ωc²|/(ωc⁴ + ωp⁴)
+  CHECK(zd["rel_error"][0].get<double>() ==
+        Approx(wc * wc * std::abs(4 * wp * wp - wc * wc) / (std::pow(wc, 4) + std::pow(wp, 4))).epsilon(1e-9));
+  CHECK(run_cli("response --filter lead-lag --omega-c 0.08 --tune-at 0.05").exit_code == 2);
+}

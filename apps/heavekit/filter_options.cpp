@@ -1,6 +1,11 @@
 #include "filter_options.h"
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
+
+#include "laws/lead_lag.h"
+#include "laws/zero_displacement.h"
 
 namespace heavekit::cli {
 namespace {
@@ -20,6 +25,7 @@ void FilterOptions::add_to(CLI::App& app) {
   app.add_option("--gain", gain, "pole-zero gain K (eq. 30)");
   app.add_option("--zero", zero, "pole-zero zero z [rad/s] (eq. 30)");
   app.add_option("--pole", pole, "pole-zero pole p [rad/s] (eq. 30)");
+  app.add_option("--tune-at", tune_at, "ωp [rad/s]: lead-lag v, w by (19), (20), zero displacement a by (25)");
 }
 
 Family FilterOptions::parsed_family() const {
@@ -34,6 +40,16 @@ TransferFunction FilterOptions::build() const {
   const Family f = parsed_family();
   const double wc = need(omega_c, "--omega-c", f);
   const double z = zeta.value_or(butterworth_zeta);
+  if (tune_at) {
+    if (!(std::isfinite(*tune_at) && *tune_at > wc))
+      throw std::invalid_argument("--tune-at must be finite and above --omega-c, got " + std::to_string(*tune_at));
+    if (f == Family::lead_lag && !v && !w) {
+      const auto p = laws::lead_lag_parameters_as_printed(wc, *tune_at);
+      return transfer_function(LeadLagFilter{wc, p.v, p.w_rad_s, z});
+    }
+    if (f == Family::zero_displacement && !a)
+      return transfer_function(ZeroDisplacementFilter{wc, laws::zd_optimal_a(wc, *tune_at), z});
+  }
   switch (f) {
     case Family::standard: return transfer_function(StandardFilter{wc, z});
     case Family::lead_lag: return transfer_function(LeadLagFilter{wc, need(v, "--v", f), need(w, "--w", f), z});

@@ -11,6 +11,7 @@ namespace heavekit::cli {
 struct FilterOptions {
   std::string family = "standard";
   std::optional<double> omega_c, zeta, v, w, a, gain, zero, pole;
+  std::optional<double> tune_at;  // ωp: lead-lag v, w by (19), (20); zero displacement a by (25)
 
   void add_to(CLI::App& app);
   // Throws std::invalid_argument naming the missing or bad option.
