@@ -3,8 +3,11 @@
 #include <complex>
 #include <random>
 
+#include "../tables/heave_tables.hpp"
 #include "filters/families.h"
+#include "heavekit/runtime/design_table.h"
 #include "heavekit/runtime/discrete_filter.h"
+#include "heavekit/runtime/fft.h"
 #include "test_support.h"
 
 using namespace heavekit;
@@ -156,8 +159,6 @@ TEST_CASE("invalid designs give invalid coefficients, never NaN state") {
   CHECK_FALSE(runtime::make_coefficients(d, 0.0, 0.63).valid);
 }
 
-#include "../tables/heave_tables.hpp"
-#include "heavekit/runtime/design_table.h"
 
 TEST_CASE("interpolated designs from the committed tables are stable in every cell, for every family") {
   const runtime::DesignTableView view = runtime::view_of<heavekit::tables::Table>();
@@ -208,7 +209,6 @@ TEST_CASE("lookups outside the table clamp to its edges and say so") {
   CHECK(std::isfinite(nan.design.omega_c_rad_s));
 }
 
-#include "heavekit/runtime/fft.h"
 
 TEST_CASE("the runtime FFT equals a direct DFT") {
   std::array<std::complex<double>, 64> x{};

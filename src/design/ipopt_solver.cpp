@@ -105,7 +105,7 @@ IpoptResult solve_pole_zero_ipopt(const SeaState& sea, const DesignOptions& opti
   starts.resize(std::min<std::size_t>(starts.size(), 3));
   starts[0][2] = -2.0;
   starts[0][3] = -0.5;
-  const double scale = std::max(standard_design(sea, options).J, 1e-300);
+  const double scale = std::max(standard_reference_cost(sea, options), 1e-300);
   IpoptResult best;
   best.J = INFINITY;
   for (PoleZeroVariables s : starts) {

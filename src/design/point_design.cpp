@@ -50,6 +50,13 @@ void evaluate_design(Design& d, const SeaState& sea, const DesignOptions& option
   d.settling_time_s = settling_time_s(h);
 }
 
+double standard_reference_cost(const SeaState& sea, const DesignOptions& options) {
+  std::string note;
+  const double wc = clamp_cutoff(laws::standard_optimal_cutoff(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2), sea,
+                                 options.constraints, note);
+  return cost(heavekit::transfer_function(StandardFilter{wc, options.zeta}), sea, options.cost);
+}
+
 Design standard_design(const SeaState& sea, const DesignOptions& options) {
   Design d;
   d.family = Family::standard;
@@ -169,7 +176,7 @@ double solve_pole_zero_from(const SeaState& sea, const DesignOptions& options, P
   PoleZeroVariables lo, hi;
   variable_bounds(options.constraints, lo, hi);
   for (int i = 0; i < 4; ++i) u[i] = std::clamp(u[i], lo[i], hi[i]);
-  Problem problem{&sea, &options, std::max(standard_design(sea, options).J, 1e-300)};
+  Problem problem{&sea, &options, std::max(standard_reference_cost(sea, options), 1e-300)};
   nlopt::opt opt(algorithm_named(options.solver.local_algorithm), 4);
   opt.set_lower_bounds(std::vector<double>(lo.begin(), lo.end()));
   opt.set_upper_bounds(std::vector<double>(hi.begin(), hi.end()));

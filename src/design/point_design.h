@@ -48,6 +48,10 @@ struct PointDesign {
 // family and parameters are set.
 void evaluate_design(Design& d, const SeaState& sea, const DesignOptions& options);
 
+// J of the standard design alone (no settling time, no variance cross-check): the
+// optimizers' scale, so they see O(1) values.
+double standard_reference_cost(const SeaState& sea, const DesignOptions& options);
+
 Design standard_design(const SeaState& sea, const DesignOptions& options);
 Design lead_lag_design(const SeaState& sea, const DesignOptions& options, double* R_used = nullptr);
 Design zero_displacement_design(const SeaState& sea, const DesignOptions& options);

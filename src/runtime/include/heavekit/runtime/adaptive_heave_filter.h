@@ -53,14 +53,13 @@ template <class T, std::size_t N = 2048>
 class AdaptiveHeaveFilter {
  public:
   AdaptiveHeaveFilter(const DesignTableView& table, const AdaptiveOptions<T>& options) noexcept
-      : table_(table), o_(options) {
-    o_.sea.sample_rate_hz = o_.sample_rate_hz;
-    o_.sea.sigma2 = o_.sigma2;
+      : table_(table), o_(with_sea_rate_and_noise(options)), estimator_(o_.sea) {
     reset();
   }
 
+  // In place: no temporary estimator (tens of kB) on the caller's stack.
   void reset() noexcept {
-    estimator_ = SeaStateEstimator<T, N>(o_.sea);
+    estimator_.reset();
     filter_.reset();
     rejected_ = consecutive_ = 0;
     samples_since_start_ = 0;
@@ -102,6 +101,12 @@ class AdaptiveHeaveFilter {
   const FilterDesign<T>& design() const noexcept { return design_; }
 
  private:
+  static AdaptiveOptions<T> with_sea_rate_and_noise(AdaptiveOptions<T> o) noexcept {
+    o.sea.sample_rate_hz = o.sample_rate_hz;
+    o.sea.sigma2 = o.sigma2;
+    return o;
+  }
+
   void redesign(T omega_p, T amplitude) noexcept {
     const TableLookup<T> looked_up = lookup_design(table_, o_.family, omega_p, amplitude, o_.sigma2);
     const FilterCoefficients<T> c = make_coefficients(looked_up.design, T(1) / o_.sample_rate_hz, omega_p);
