@@ -6,6 +6,9 @@ add_executable(heavekit
   heavekit/cmd_optimize.cpp
   heavekit/cmd_sweep.cpp
   heavekit/cmd_lookup.cpp
+  heavekit/cmd_simulate.cpp
+  heavekit/cmd_replay.cpp
+  heavekit/evaluation_cli.cpp
   heavekit/design_options_cli.cpp
   heavekit/filter_options.cpp
 )

@@ -27,6 +27,11 @@ add_library(heavekit_design STATIC
   codegen/table_writer.cpp
   codegen/table_reader.cpp
   sea/synthesis.cpp
+  sim/imu.cpp
+  sim/scenario.cpp
+  sim/evaluation.cpp
+  sim/report.cpp
+  io/csv.cpp
   io/parse.cpp
   io/atomic_file.cpp
 )

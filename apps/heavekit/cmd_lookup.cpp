@@ -25,16 +25,6 @@ design::Design from_runtime(const runtime::FilterDesign<double>& r, Family famil
   return d;
 }
 
-runtime::FilterFamily runtime_family(Family f) {
-  switch (f) {
-    case Family::standard: return runtime::FilterFamily::standard;
-    case Family::lead_lag: return runtime::FilterFamily::lead_lag;
-    case Family::zero_displacement: return runtime::FilterFamily::zero_displacement;
-    case Family::pole_zero: return runtime::FilterFamily::pole_zero;
-  }
-  return runtime::FilterFamily::standard;
-}
-
 }  // namespace
 
 Command add_lookup_command(CLI::App& root) {
@@ -58,7 +48,7 @@ Command add_lookup_command(CLI::App& root) {
     j["sea_state"] = {{"omega_p_rad_s", sea.omega_p_rad_s}, {"amplitude_m", sea.amplitude_m}, {"sigma2", sea.sigma2}};
     unsigned status = 0;
     for (Family f : all_families) {
-      const auto looked_up = runtime::lookup_design(view, runtime_family(f), sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2);
+      const auto looked_up = runtime::lookup_design(view, codegen::runtime_family(f), sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2);
       status |= looked_up.status;
       design::Design d = from_runtime(looked_up.design, f);
       design::evaluate_design(d, sea, opt->design.options);

@@ -21,6 +21,8 @@ Command add_optimize_command(CLI::App& root);
 Command add_sweep_command(CLI::App& root);
 Command add_merge_command(CLI::App& root);
 Command add_lookup_command(CLI::App& root);
+Command add_simulate_command(CLI::App& root);
+Command add_replay_command(CLI::App& root);
 std::string design_table(const nlohmann::json& point);
 
 // Writes to stdout when path is empty or "-", else atomically to the file.

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "filters/families.h"
 #include "heavekit/runtime/design_table.h"
 
 namespace heavekit::codegen {
@@ -15,6 +16,16 @@ struct LoadedTables {
   std::vector<double> columns[10];  // in DesignTableView's order
   runtime::DesignTableView view() const;
 };
+
+inline runtime::FilterFamily runtime_family(Family f) {
+  switch (f) {
+    case Family::standard: return runtime::FilterFamily::standard;
+    case Family::lead_lag: return runtime::FilterFamily::lead_lag;
+    case Family::zero_displacement: return runtime::FilterFamily::zero_displacement;
+    case Family::pole_zero: return runtime::FilterFamily::pole_zero;
+  }
+  return runtime::FilterFamily::standard;
+}
 
 // Throws std::invalid_argument naming the file and the problem.
 LoadedTables load_tables(const std::string& json_text, const std::string& name);

@@ -39,6 +39,11 @@ struct AdaptiveOptions {
   FilterFamily family = FilterFamily::pole_zero;
   T sigma2 = T(1e-4);             // the IMU's σn² [(m/s²)²·s], a table axis
   T settling_cycles = T(16);      // the filter counts as settling for settling_cycles/ωc after (re)start
+  // Re-design only when ωp or Ap has moved by more than this fraction since the last design.
+  T redesign_tolerance = T(0.01);
+  bool bumpless = true;           // map the states across a re-design (DiscreteHeaveFilter::retune)
+  bool adapt = true;              // false: keep the design for the sea's defaults (a fixed filter);
+                                  // the sea state is still estimated and reported
   SeaStateOptions<T> sea;         // sample_rate_hz and sigma2 are taken from above
 };
 
@@ -79,7 +84,13 @@ class AdaptiveHeaveFilter {
     } else {
       consecutive_ = 0;
     }
-    if (estimator_.add(u)) redesign(estimator_.omega_p_rad_s(), estimator_.amplitude_m());
+    if (estimator_.add(u) && o_.adapt) {
+      // A calm sea holds ωp but is designed for the calm threshold: the held amplitude
+      // would keep a cutoff tuned to a sea that has gone, and let noise dominate.
+      T amplitude = estimator_.amplitude_m();
+      if (estimator_.status() & sea_state_calm) amplitude = std::fmin(amplitude, o_.sea.calm_amplitude_m);
+      if (moved(estimator_.omega_p_rad_s(), amplitude)) redesign(estimator_.omega_p_rad_s(), amplitude);
+    }
     HeaveOutput<T> out = filter_.step(coefficients_, u);
     if (!std::isfinite(out.heave_m) || !std::isfinite(out.heave_rate_m_s)) {  // last-resort guard
       filter_.reset();
@@ -107,13 +118,21 @@ class AdaptiveHeaveFilter {
     return o;
   }
 
+  bool moved(T omega_p, T amplitude) const noexcept {
+    return std::fabs(omega_p - designed_omega_p_) > o_.redesign_tolerance * designed_omega_p_ ||
+           std::fabs(amplitude - designed_amplitude_) > o_.redesign_tolerance * designed_amplitude_;
+  }
+
   void redesign(T omega_p, T amplitude) noexcept {
     const TableLookup<T> looked_up = lookup_design(table_, o_.family, omega_p, amplitude, o_.sigma2);
     const FilterCoefficients<T> c = make_coefficients(looked_up.design, T(1) / o_.sample_rate_hz, omega_p);
     refused_ = !c.valid;
     if (!c.valid) return;
+    if (o_.bumpless) filter_.retune(design_, looked_up.design, c, omega_p);
     design_ = looked_up.design;
     coefficients_ = c;
+    designed_omega_p_ = omega_p;
+    designed_amplitude_ = amplitude;
     settling_samples_ = o_.settling_cycles / design_.omega_c_rad_s * o_.sample_rate_hz;
     lookup_status_ = looked_up.status;
   }
@@ -125,6 +144,7 @@ class AdaptiveHeaveFilter {
   FilterDesign<T> design_;
   FilterCoefficients<T> coefficients_;
   unsigned lookup_status_ = lookup_ok;
+  T designed_omega_p_ = T(0), designed_amplitude_ = T(0);
   T settling_samples_ = T(1e30);  // until a valid design exists
   std::size_t rejected_ = 0, consecutive_ = 0, samples_since_start_ = 0;
   bool refused_ = false;

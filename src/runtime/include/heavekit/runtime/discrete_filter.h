@@ -16,6 +16,7 @@
 // accuracy in float. The estimate p̂ and its rate are states: a change of coefficients
 // changes only their derivatives, never their values (bump-free adaptation).
 #include <cmath>
+#include <complex>
 
 namespace heavekit::runtime {
 
@@ -66,21 +67,36 @@ Section2<T> trapezoidal(T a11, T a12, T a21, T a22, T b2, T h) noexcept {
 // Coefficients for sample period Ts, prewarped at ωp (pass ωp = 0 for no prewarping).
 // Returns coefficients with valid = false (and leaves nothing half-set) for a design that
 // is not finite, has ωc ≤ 0, ζ ≤ 0, or an unstable added pole.
+namespace detail {
+// The cascade's parameters (see the top of this file) for any family.
+template <class T>
+struct Cascade {
+  T wc, zeta, a, gain, zero, pole;
+};
+
+template <class T>
+Cascade<T> cascade_of(const FilterDesign<T>& d) noexcept {
+  Cascade<T> c{d.omega_c_rad_s, d.zeta, T(0), T(1), T(-1), T(-1)};
+  if (d.family == FilterFamily::pole_zero) {
+    c.gain = d.gain;
+    c.zero = d.zero_rad_s;
+    c.pole = d.pole_rad_s;
+  } else if (d.family == FilterFamily::lead_lag) {
+    c.gain = d.v;
+    c.zero = -d.w_rad_s;
+    c.pole = -d.v * d.w_rad_s;
+  } else if (d.family == FilterFamily::zero_displacement) {
+    c.a = d.a_rad_s;
+  }
+  return c;
+}
+}  // namespace detail
+
 template <class T>
 FilterCoefficients<T> make_coefficients(const FilterDesign<T>& d, T sample_period_s, T prewarp_omega_rad_s) noexcept {
   FilterCoefficients<T> c;
-  T gain = T(1), zero = T(-1), pole = T(-1);
-  if (d.family == FilterFamily::pole_zero) {
-    gain = d.gain;
-    zero = d.zero_rad_s;
-    pole = d.pole_rad_s;
-  } else if (d.family == FilterFamily::lead_lag) {
-    gain = d.v;
-    zero = -d.w_rad_s;
-    pole = -d.v * d.w_rad_s;
-  }
-  const T wc = d.omega_c_rad_s, zeta = d.zeta, h0 = sample_period_s;
-  const T a = d.family == FilterFamily::zero_displacement ? d.a_rad_s : T(0);
+  const detail::Cascade<T> k = detail::cascade_of(d);
+  const T gain = k.gain, zero = k.zero, pole = k.pole, wc = k.wc, zeta = k.zeta, a = k.a, h0 = sample_period_s;
   const bool finite = std::isfinite(wc) && std::isfinite(zeta) && std::isfinite(gain) && std::isfinite(zero) &&
                       std::isfinite(pole) && std::isfinite(a) && std::isfinite(h0);
   if (!finite || !(wc > T(0)) || !(zeta > T(0)) || !(pole < T(0)) || !(h0 > T(0))) return c;
@@ -99,6 +115,23 @@ FilterCoefficients<T> make_coefficients(const FilterDesign<T>& d, T sample_perio
   c.displaced = a / wc;
   c.valid = true;
   return c;
+}
+
+// The steady-state response of each state to a unit input phasor e^{iωt}, from the
+// continuous cascade at s = iω (the prewarped trapezoidal states share it at ωp):
+//   l = ωc²/D,  b = ωc s/D,  e = s(s + a)/D,  q = e/(s − p),  x = K e (s − z)/((s − p) D),  v = s x.
+template <class T>
+struct StateResponse {
+  std::complex<T> l, b, q, x;
+};
+
+template <class T>
+StateResponse<T> state_response(const FilterDesign<T>& d, T omega_rad_s) noexcept {
+  const detail::Cascade<T> k = detail::cascade_of(d);
+  const std::complex<T> s(T(0), omega_rad_s);
+  const std::complex<T> D = s * s + T(2) * k.zeta * k.wc * s + k.wc * k.wc;
+  const std::complex<T> e = s * (s + k.a) / D, q = e / (s - k.pole);
+  return {k.wc * k.wc / D, k.wc * s / D, q, k.gain * e * (s - k.zero) / ((s - k.pole) * D)};
 }
 
 // A state accumulated with Kahan's compensated summation: the increments are O(ωc·Ts)
@@ -152,6 +185,33 @@ class DiscreteHeaveFilter {
     e_prev_ = e;
     f_prev_ = f;
     return output();
+  }
+
+  // Bumpless re-design. The old states hold the old filter's response to the recent input;
+  // the new filter would have had other internal states, and the difference would decay as
+  // a transient lasting ~1/ωc (hundreds of seconds at low cutoffs). So: read the input's
+  // phasor at ωp off the position and rate, c = (x − i v/ωp) / X_old(iωp), and move each
+  // internal state from its old steady-state part Re(S_old c) to the new one Re(S_new c),
+  // keeping the rest (bias part and transients). The output moves to Re(X_new c), the new
+  // filter's own estimate: a step of |X_new − X_old|·|c|, millimetres for usual changes.
+  void retune(const FilterDesign<T>& from, const FilterDesign<T>& to, const FilterCoefficients<T>& c,
+              T omega_p_rad_s) noexcept {
+    if (!started_ || !(omega_p_rad_s > T(0))) return;
+    const StateResponse<T> a = state_response(from, omega_p_rad_s), n = state_response(to, omega_p_rad_s);
+    const std::complex<T> phasor = std::complex<T>(x_.value, -v_.value / omega_p_rad_s) / a.x;
+    if (!std::isfinite(phasor.real()) || !std::isfinite(phasor.imag())) return;
+    const std::complex<T> rate(T(0), omega_p_rad_s);
+    const T l = l_.value + ((n.l - a.l) * phasor).real(), b = b_.value + ((n.b - a.b) * phasor).real();
+    const T q = q_.value + ((n.q - a.q) * phasor).real();
+    const T x = (n.x * phasor).real(), v = (rate * n.x * phasor).real();
+    if (!(std::isfinite(l) && std::isfinite(b) && std::isfinite(q) && std::isfinite(x) && std::isfinite(v))) return;
+    l_ = {l, T(0)};
+    b_ = {b, T(0)};
+    q_ = {q, T(0)};
+    x_ = {x, T(0)};
+    v_ = {v, T(0)};
+    e_prev_ = u_prev_ - l - T(2) * c.zeta * b + c.displaced * b;
+    f_prev_ = c.fo_gain * e_prev_ + c.fo_q * q;
   }
 
   HeaveOutput<T> output() const noexcept { return {x_.value, v_.value}; }

@@ -235,7 +235,8 @@ class SeaStateEstimator {
   }
 
   void hold_calm() noexcept {
-    status_ = sea_state_calm | (have_good_ ? 0u : sea_state_settling);
+    // After settling_spectra spectra a calm sea is an answer, not a transient: calm only.
+    status_ = sea_state_calm | (have_good_ || spectra_ >= o_.settling_spectra ? 0u : sea_state_settling);
   }
 
   SeaStateOptions<T> o_;

@@ -1,0 +1,85 @@
+#include "evaluation_cli.h"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "codegen/table_reader.h"
+#include "commands.h"
+#include "io/atomic_file.h"
+#include "sim/report.h"
+
+namespace heavekit::cli {
+
+CLI::Validator finite_in(double lo, double hi) {
+  std::ostringstream range;
+  range << "[" << lo << ", " << hi << "]";
+  return CLI::Validator(
+      [lo, hi, r = range.str()](std::string& text) -> std::string {
+        try {
+          std::size_t used = 0;
+          const double x = std::stod(text, &used);
+          if (used == text.size() && std::isfinite(x) && x >= lo && x <= hi) return {};
+        } catch (const std::exception&) {
+        }
+        return "'" + text + "' is not a finite number in " + r;
+      },
+      "FLOAT in " + range.str());
+}
+
+void EvaluationCli::add_to(CLI::App& app, const std::string& series_flag) {
+  app.add_option("--filters", filters, "comma-separated families: standard, lead-lag, zero-displacement, pole-zero")
+      ->capture_default_str();
+  auto* fixed_flag = app.add_flag("--fixed", fixed, "fixed designs at the nominal sea state (no adaptation)");
+  app.add_flag("--adaptive", "adapt the designs to the estimated sea state (the default)")->excludes(fixed_flag);
+  app.add_option("--tables", tables, "table JSON written by `heavekit sweep`")->capture_default_str();
+  app.add_option("--estimator-window", estimator_window, "sea-state estimator window in samples at 4 Hz: 256, 512, 1024, 2048")
+      ->capture_default_str();
+  app.add_flag("--json", json, "print the report as JSON");
+  app.add_option(series_flag, series_path, "write the time series (reference, each filter's heave, estimates, status) as CSV");
+  app.add_option("--series-rate", series_rate_hz, "rows per second in the time-series CSV [Hz]")
+      ->check(finite_in(0.01, 2000))
+      ->capture_default_str();
+}
+
+sim::RunOptions EvaluationCli::run_options() const {
+  sim::RunOptions o;
+  o.families.clear();
+  std::stringstream list(filters);
+  for (std::string name; std::getline(list, name, ',');) {
+    const Family f = family_from_cli_name(name);
+    for (Family g : o.families)
+      if (g == f) throw std::invalid_argument("--filters names '" + name + "' twice");
+    o.families.push_back(f);
+  }
+  if (o.families.empty()) throw std::invalid_argument("--filters is empty");
+  o.adaptive = !fixed;
+  o.estimator_window = estimator_window;
+  return o;
+}
+
+nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const std::vector<double>& accelerometer,
+                        const std::vector<double>& reference, double rate, bool remove_reference_mean) {
+  if (const std::string e = options.validate(); !e.empty()) throw std::invalid_argument(e);
+  const codegen::LoadedTables tables = codegen::load_tables(io::read_file(cli.tables), cli.tables);
+  const std::vector<sim::FilterRun> runs = sim::run_filters(tables.view(), accelerometer, rate, options);
+  std::vector<sim::Score> scores;
+  for (const auto& r : runs) scores.push_back(sim::score(r, reference, rate, remove_reference_mean));
+  if (!cli.series_path.empty()) {
+    const auto every = static_cast<std::size_t>(std::max(1.0, std::round(rate / cli.series_rate_hz)));
+    io::write_file_atomically(cli.series_path, sim::time_series_csv(runs, reference, rate, every));
+  }
+  nlohmann::json report;
+  report["filters"] = sim::filters_report(runs, scores);
+  report["run"] = {{"mode", options.adaptive ? "adaptive" : "fixed"},
+                   {"design_sigma2_m2_s3", options.sigma2_m2_s3},
+                   {"nominal_omega_p_rad_s", options.nominal_omega_p_rad_s},
+                   {"nominal_amplitude_m", options.nominal_amplitude_m},
+                   {"estimator_window_samples", options.estimator_window},
+                   {"sample_rate_hz", rate},
+                   {"samples", accelerometer.size()},
+                   {"tables", tables.generated}};
+  return report;
+}
+
+}  // namespace heavekit::cli

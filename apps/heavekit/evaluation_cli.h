@@ -1,0 +1,37 @@
+#pragma once
+// What `simulate` and `replay` share: which filters run and how (adaptive or fixed, which
+// tables, the estimator's window), the outputs, and the run-score-report step itself.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/evaluation.h"
+
+namespace heavekit::cli {
+
+struct EvaluationCli {
+  std::string filters = "standard,lead-lag,zero-displacement,pole-zero";
+  bool fixed = false;
+  std::string tables = "tables/heave_tables.json";
+  std::size_t estimator_window = 2048;
+  bool json = false;
+  std::string series_path;  // time series CSV, empty: none
+  double series_rate_hz = 10.0;
+
+  // series_flag: the option naming the time-series file ("--csv" in simulate).
+  void add_to(CLI::App& app, const std::string& series_flag);
+  // The run options with the parsed families; throws std::invalid_argument naming the option.
+  sim::RunOptions run_options() const;
+};
+
+// Runs the filters over `accelerometer_m_s2` through the tables, scores each against
+// `reference_m`, writes the series file if asked, and returns {"filters": ..., "run": ...}.
+nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const std::vector<double>& accelerometer_m_s2,
+                        const std::vector<double>& reference_m, double sample_rate_hz, bool remove_reference_mean);
+
+// A CLI11 check: a finite number within [lo, hi].
+CLI::Validator finite_in(double lo, double hi);
+
+}  // namespace heavekit::cli

@@ -1,0 +1,148 @@
+#include "sim/evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "codegen/table_reader.h"
+#include "heavekit/runtime/adaptive_heave_filter.h"
+
+namespace heavekit::sim {
+
+std::string RunOptions::validate() const {
+  if (families.empty()) return "filters: at least one family is needed";
+  if (!(sigma2_m2_s3 > 0.0 && sigma2_m2_s3 < 1.0)) return "sigma2 must be in (0, 1) (m/s²)²·s, got " + std::to_string(sigma2_m2_s3);
+  if (!(nominal_omega_p_rad_s > 0.0 && nominal_omega_p_rad_s < 10.0))
+    return "omega_p_rad_s must be in (0, 10) rad/s, got " + std::to_string(nominal_omega_p_rad_s);
+  if (!(nominal_amplitude_m > 0.0 && nominal_amplitude_m < 100.0))
+    return "amplitude_m must be in (0, 100) m, got " + std::to_string(nominal_amplitude_m);
+  if (estimator_window != 256 && estimator_window != 512 && estimator_window != 1024 && estimator_window != 2048)
+    return "estimator window must be 256, 512, 1024 or 2048 samples, got " + std::to_string(estimator_window);
+  return {};
+}
+
+namespace {
+
+template <std::size_t N>
+FilterRun run_one(const runtime::DesignTableView& table, const std::vector<double>& a, double rate, const RunOptions& o,
+                  Family family) {
+  runtime::AdaptiveOptions<double> ao;
+  ao.sample_rate_hz = rate;
+  ao.gravity_m_s2 = o.gravity_m_s2;
+  ao.family = codegen::runtime_family(family);
+  ao.sigma2 = o.sigma2_m2_s3;
+  ao.adapt = o.adaptive;
+  ao.sea.default_omega_p_rad_s = o.nominal_omega_p_rad_s;
+  ao.sea.default_amplitude_m = o.nominal_amplitude_m;
+  ao.sea.update_every = N / 16;
+  auto filter = std::make_unique<runtime::AdaptiveHeaveFilter<double, N>>(table, ao);
+  FilterRun r;
+  r.family = family;
+  r.heave_m.resize(a.size());
+  r.status.resize(a.size());
+  r.omega_p_rad_s.resize(a.size());
+  r.amplitude_m.resize(a.size());
+  r.omega_c_rad_s.resize(a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const auto out = filter->step(a[k]);
+    r.heave_m[k] = out.heave_m;
+    r.status[k] = out.status;
+    r.omega_p_rad_s[k] = static_cast<float>(filter->omega_p_rad_s());
+    r.amplitude_m[k] = static_cast<float>(filter->amplitude_m());
+    r.omega_c_rad_s[k] = static_cast<float>(filter->design().omega_c_rad_s);
+  }
+  r.rejected_samples = filter->rejected_samples();
+  return r;
+}
+
+// Mean square of estimate[k] − reference[k − lag] over [begin, end), lag in samples.
+double lagged_mse(const std::vector<double>& est, const std::vector<double>& ref, double ref_mean, std::size_t begin,
+                  std::size_t end, long lag) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t k = begin; k < end; ++k) {
+    const long j = static_cast<long>(k) - lag;
+    if (j < 0 || j >= static_cast<long>(ref.size())) continue;
+    const double e = est[k] - (ref[static_cast<std::size_t>(j)] - ref_mean);
+    sum += e * e;
+    ++n;
+  }
+  return n ? sum / n : INFINITY;
+}
+
+// The delay minimizing the lagged error within ±2 s: a coarse search at 20 Hz, then every
+// sample around the best, then a parabola through the three best.
+double best_lag_s(const std::vector<double>& est, const std::vector<double>& ref, double ref_mean, std::size_t begin,
+                  std::size_t end, double rate) {
+  const long range = static_cast<long>(2.0 * rate), stride = std::max(1L, static_cast<long>(rate / 20.0));
+  long best = 0;
+  double best_mse = INFINITY;
+  auto visit = [&](long lag) {
+    const double m = lagged_mse(est, ref, ref_mean, begin, end, lag);
+    if (m < best_mse) best_mse = m, best = lag;
+  };
+  for (long lag = -range; lag <= range; lag += stride) visit(lag);
+  const long coarse = best;
+  for (long lag = coarse - stride; lag <= coarse + stride; ++lag) visit(lag);
+  const double lo = lagged_mse(est, ref, ref_mean, begin, end, best - 1), hi = lagged_mse(est, ref, ref_mean, begin, end, best + 1);
+  const double curvature = lo - 2.0 * best_mse + hi;
+  const double offset = curvature > 0.0 ? std::clamp(0.5 * (lo - hi) / curvature, -0.5, 0.5) : 0.0;
+  return (static_cast<double>(best) + offset) / rate;
+}
+
+}  // namespace
+
+std::vector<FilterRun> run_filters(const runtime::DesignTableView& table, const std::vector<double>& a, double rate,
+                                   const RunOptions& o) {
+  if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument(e);
+  std::vector<FilterRun> runs;
+  for (Family f : o.families) {
+    switch (o.estimator_window) {
+      case 256: runs.push_back(run_one<256>(table, a, rate, o, f)); break;
+      case 512: runs.push_back(run_one<512>(table, a, rate, o, f)); break;
+      case 1024: runs.push_back(run_one<1024>(table, a, rate, o, f)); break;
+      default: runs.push_back(run_one<2048>(table, a, rate, o, f)); break;
+    }
+  }
+  return runs;
+}
+
+Score score(const FilterRun& run, const std::vector<double>& ref, double rate, bool remove_reference_mean) {
+  Score s;
+  const std::size_t n = std::min(run.heave_m.size(), ref.size());
+  std::size_t begin = n;
+  while (begin > 0 && !(run.status[begin - 1] & runtime::heave_settling)) --begin;
+  if (begin >= n) return s;  // never settled
+  s.settled = true;
+  s.settling_time_s = static_cast<double>(begin) / rate;
+  s.scored_s = static_cast<double>(n - begin) / rate;
+  double mean = 0.0, square = 0.0;
+  for (std::size_t k = begin; k < n; ++k) mean += ref[k];
+  mean /= static_cast<double>(n - begin);
+  for (std::size_t k = begin; k < n; ++k) square += (ref[k] - mean) * (ref[k] - mean);
+  const double ref_amplitude = std::sqrt(2.0 * square / static_cast<double>(n - begin));
+  const double ref_mean = remove_reference_mean ? mean : 0.0;
+  s.spec_tolerance_m = std::max(0.05, 0.05 * ref_amplitude);
+  double sum = 0.0, wp = 0.0, ap = 0.0, wc = 0.0;
+  std::size_t within = 0;
+  for (std::size_t k = begin; k < n; ++k) {
+    const double e = std::fabs(run.heave_m[k] - (ref[k] - ref_mean));
+    sum += e * e;
+    s.max_m = std::max(s.max_m, e);
+    within += e <= s.spec_tolerance_m;
+    wp += run.omega_p_rad_s[k];
+    ap += run.amplitude_m[k];
+    wc += run.omega_c_rad_s[k];
+    s.status_seen |= run.status[k];
+  }
+  const double count = static_cast<double>(n - begin);
+  s.rms_m = std::sqrt(sum / count);
+  s.within_spec_share = within / count;
+  s.omega_p_mean_rad_s = wp / count;
+  s.amplitude_mean_m = ap / count;
+  s.omega_c_mean_rad_s = wc / count;
+  s.best_lag_s = best_lag_s(run.heave_m, ref, ref_mean, begin, n, rate);
+  return s;
+}
+
+}  // namespace heavekit::sim

@@ -1,0 +1,52 @@
+#pragma once
+// Runs the runtime's AdaptiveHeaveFilter, the code a controller runs, over a record of
+// accelerometer samples for each chosen family, and scores its heave against a reference.
+#include <cstddef>
+#include <vector>
+
+#include "filters/families.h"
+#include "heavekit/runtime/design_table.h"
+
+namespace heavekit::sim {
+
+struct RunOptions {
+  std::vector<Family> families{std::begin(all_families), std::end(all_families)};
+  bool adaptive = true;                 // false: fixed designs at the nominal sea state
+  double sigma2_m2_s3 = 1e-4;           // the σn² the design assumes (the data sheet's)
+  double nominal_omega_p_rad_s = 0.63;  // the fixed design's sea state, and the estimator's start
+  double nominal_amplitude_m = 1.0;
+  std::size_t estimator_window = 2048;  // samples at 4 Hz: 256, 512, 1024 or 2048
+  double gravity_m_s2 = 9.80665;        // the runtime's nominal g
+
+  std::string validate() const;  // empty when valid
+};
+
+struct FilterRun {
+  Family family = Family::standard;
+  std::vector<double> heave_m;
+  std::vector<unsigned> status;               // runtime::HeaveStatus bits per sample
+  std::vector<float> omega_p_rad_s, amplitude_m, omega_c_rad_s;  // estimates and design per sample
+  std::size_t rejected_samples = 0;
+};
+
+std::vector<FilterRun> run_filters(const runtime::DesignTableView& table, const std::vector<double>& accelerometer_m_s2,
+                                   double sample_rate_hz, const RunOptions& options);
+
+struct Score {
+  bool settled = false;
+  double settling_time_s = 0.0;  // first sample after which the status never says settling again
+  double scored_s = 0.0;
+  double rms_m = 0.0, max_m = 0.0;
+  double spec_tolerance_m = 0.0;  // max(5 cm, 5 % of the reference amplitude √2·std)
+  double within_spec_share = 0.0;
+  double best_lag_s = 0.0;        // delay of the estimate against the reference (> 0: late)
+  double omega_p_mean_rad_s = 0.0, amplitude_mean_m = 0.0, omega_c_mean_rad_s = 0.0;
+  unsigned status_seen = 0;       // every status bit raised in the scored window
+};
+
+// remove_reference_mean: compare against the reference minus its mean over the window
+// (a recorded position has an arbitrary zero; the filters' output has none).
+Score score(const FilterRun& run, const std::vector<double>& reference_m, double sample_rate_hz,
+            bool remove_reference_mean = false);
+
+}  // namespace heavekit::sim

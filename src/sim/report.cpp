@@ -1,0 +1,165 @@
+#include "sim/report.h"
+
+#include <cstdio>
+#include <sstream>
+
+#include "heavekit/runtime/adaptive_heave_filter.h"
+
+namespace heavekit::sim {
+namespace {
+
+nlohmann::json number_or_null(double x, bool ok) { return ok && std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+
+nlohmann::json status_names(unsigned bits) {
+  nlohmann::json j = nlohmann::json::array();
+  const std::pair<unsigned, const char*> names[] = {
+      {runtime::heave_settling, "settling"},          {runtime::heave_calm_sea, "calm_sea"},
+      {runtime::heave_out_of_table, "out_of_table"},  {runtime::heave_sample_rejected, "sample_rejected"},
+      {runtime::heave_gap, "gap"},                    {runtime::heave_design_refused, "design_refused"}};
+  for (const auto& [bit, name] : names)
+    if (bits & bit) j.push_back(name);
+  return j;
+}
+
+nlohmann::json wave_system(const sea::WaveSystem& w) {
+  return {{"hs_m", w.hs_m}, {"omega_p_rad_s", w.omega_p_rad_s}, {"tp_s", 2.0 * M_PI / w.omega_p_rad_s}, {"gamma", w.gamma}};
+}
+
+nlohmann::json spectrum(const sea::SeaSpectrum& s) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& w : s.systems)
+    if (w.hs_m > 0.0) j.push_back(wave_system(w));
+  return j;
+}
+
+nlohmann::json truth(const sea::SeaSpectrum& sp, const Scenario& s) {
+  const HeaveTruth t = heave_truth(sp, s.vessel, s.band_low_rad_s(), s.band_high_rad_s());
+  return {{"omega_p_rad_s", t.omega_p_rad_s}, {"amplitude_m", t.amplitude_m}, {"heave_hs_m", t.hs_m}};
+}
+
+}  // namespace
+
+nlohmann::json filters_report(const std::vector<FilterRun>& runs, const std::vector<Score>& scores) {
+  const Score* standard = nullptr;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (runs[i].family == Family::standard && scores[i].settled) standard = &scores[i];
+  nlohmann::json j = nlohmann::json::object();
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const Score& s = scores[i];
+    const bool ok = s.settled;
+    j[json_name(runs[i].family)] = {
+        {"settled", s.settled},
+        {"settling_time_s", number_or_null(s.settling_time_s, ok)},
+        {"scored_s", s.scored_s},
+        {"rms_m", number_or_null(s.rms_m, ok)},
+        {"max_m", number_or_null(s.max_m, ok)},
+        {"rms_pct_of_standard", number_or_null(standard ? 100.0 * s.rms_m / standard->rms_m : NAN, ok)},
+        {"max_pct_of_standard", number_or_null(standard ? 100.0 * s.max_m / standard->max_m : NAN, ok)},
+        {"spec_tolerance_m", number_or_null(s.spec_tolerance_m, ok)},
+        {"within_spec_pct", number_or_null(100.0 * s.within_spec_share, ok)},
+        {"best_lag_s", number_or_null(s.best_lag_s, ok)},
+        {"omega_p_estimated_rad_s", number_or_null(s.omega_p_mean_rad_s, ok)},
+        {"amplitude_estimated_m", number_or_null(s.amplitude_mean_m, ok)},
+        {"omega_c_mean_rad_s", number_or_null(s.omega_c_mean_rad_s, ok)},
+        {"rejected_samples", runs[i].rejected_samples},
+        {"status_seen", status_names(s.status_seen)},
+    };
+  }
+  return j;
+}
+
+nlohmann::json scenario_json(const Scenario& s) {
+  nlohmann::json j{{"name", s.name},
+                   {"description", s.description},
+                   {"spectrum", "JONSWAP (DNV-RP-C205 3.5.5)"},
+                   {"sea", spectrum(s.sea)},
+                   {"truth", truth(s.sea, s)},
+                   {"vessel", s.vessel.enabled ? nlohmann::json{{"natural_period_s", s.vessel.natural_period_s},
+                                                                {"damping_ratio", s.vessel.damping_ratio}}
+                                               : nlohmann::json("none")},
+                   {"imu",
+                    {{"gravity_m_s2", s.imu.gravity_m_s2},
+                     {"bias_m_s2", s.imu.bias_m_s2},
+                     {"bias_random_walk_m2_s5", s.imu.bias_random_walk_m2_s5},
+                     {"sigma2_m2_s3", s.imu.sigma2_m2_s3},
+                     {"scale_error", s.imu.scale_error},
+                     {"quantization_m_s2", s.imu.quantization_m_s2}}},
+                   {"duration_s", s.duration_s},
+                   {"sample_rate_hz", s.sample_rate_hz},
+                   {"seed", s.seed},
+                   {"components", s.components},
+                   {"band_rad_s", {s.band_low_rad_s(), s.band_high_rad_s()}}};
+  if (s.change) {
+    j["change"] = {{"to", spectrum(s.change->to)}, {"start_s", s.change->start_s}, {"duration_s", s.change->duration_s}};
+    j["truth_after_change"] = truth(s.change->to, s);
+  }
+  return j;
+}
+
+nlohmann::json paper_table1() {
+  return {{"rms_pct_of_standard", {{"standard", 100.0}, {"lead_lag", 55.6}, {"zero_displacement", 59.6}, {"pole_zero", 43.4}}},
+          {"max_pct_of_standard", {{"standard", 100.0}, {"lead_lag", 59.1}, {"zero_displacement", 66.4}, {"pole_zero", 49.7}}}};
+}
+
+std::string report_text(const nlohmann::json& r) {
+  std::ostringstream out;
+  char line[512];
+  auto num = [](const nlohmann::json& x, const char* format) {
+    char b[64];
+    if (x.is_null()) return std::string("-");
+    std::snprintf(b, sizeof b, format, x.get<double>());
+    return std::string(b);
+  };
+  std::snprintf(line, sizeof line, "%-18s %9s %9s %9s %8s %8s %8s %8s %8s %8s %8s\n", "filter", "settle_s", "rms_m",
+                "max_m", "rms_%std", "max_%std", "in_spec%", "lag_s", "wp_est", "Ap_est", "wc_mean");
+  out << line;
+  for (Family family : all_families) {
+    const std::string name = json_name(family);
+    if (!r.at("filters").contains(name)) continue;
+    const nlohmann::json& f = r["filters"][name];
+    std::snprintf(line, sizeof line, "%-18s %9s %9s %9s %8s %8s %8s %8s %8s %8s %8s\n", name.c_str(),
+                  num(f["settling_time_s"], "%.0f").c_str(), num(f["rms_m"], "%.4f").c_str(), num(f["max_m"], "%.4f").c_str(),
+                  num(f["rms_pct_of_standard"], "%.1f").c_str(), num(f["max_pct_of_standard"], "%.1f").c_str(),
+                  num(f["within_spec_pct"], "%.1f").c_str(), num(f["best_lag_s"], "%.3f").c_str(),
+                  num(f["omega_p_estimated_rad_s"], "%.3f").c_str(), num(f["amplitude_estimated_m"], "%.3f").c_str(),
+                  num(f["omega_c_mean_rad_s"], "%.4f").c_str());
+    out << line;
+  }
+  if (r.contains("truth"))
+    out << "truth: wp " << num(r["truth"]["omega_p_rad_s"], "%.3f") << " rad/s, Ap " << num(r["truth"]["amplitude_m"], "%.3f")
+        << " m\n";
+  if (r.contains("scenario") && r["scenario"].contains("truth_after_change"))
+    out << "truth after the change: wp " << num(r["scenario"]["truth_after_change"]["omega_p_rad_s"], "%.3f") << " rad/s, Ap "
+        << num(r["scenario"]["truth_after_change"]["amplitude_m"], "%.3f") << " m\n";
+  if (r.contains("paper_table1")) {
+    out << "paper Table 1 (% of standard):";
+    for (const char* key : {"rms_pct_of_standard", "max_pct_of_standard"}) {
+      out << (key[0] == 'r' ? " RMS" : "; MAX");
+      for (Family family : all_families) out << " " << json_name(family) << " " << r["paper_table1"][key][json_name(family)].get<double>();
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string time_series_csv(const std::vector<FilterRun>& runs, const std::vector<double>& reference, double rate,
+                            std::size_t every) {
+  std::ostringstream out;
+  out.precision(9);
+  out << "time_s,reference_m";
+  for (const auto& r : runs) {
+    const std::string n = json_name(r.family);
+    out << "," << n << "_heave_m," << n << "_omega_p_rad_s," << n << "_amplitude_m," << n << "_omega_c_rad_s," << n << "_status";
+  }
+  out << "\n";
+  for (std::size_t k = 0; k < reference.size(); k += every) {
+    out << static_cast<double>(k) / rate << "," << reference[k];
+    for (const auto& r : runs)
+      out << "," << r.heave_m[k] << "," << r.omega_p_rad_s[k] << "," << r.amplitude_m[k] << "," << r.omega_c_rad_s[k] << ","
+          << r.status[k];
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace heavekit::sim
