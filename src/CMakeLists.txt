@@ -31,6 +31,7 @@ add_library(heavekit_design STATIC
   sim/scenario.cpp
   sim/evaluation.cpp
   sim/report.cpp
+  sim/offline.cpp
   io/csv.cpp
   io/parse.cpp
   io/atomic_file.cpp

@@ -12,7 +12,7 @@ TEST_CASE("version and help on every subcommand exit 0") {
   const auto version = run_cli("--version");
   CHECK(version.exit_code == 0);
   CHECK_THAT(version.out, Catch::StartsWith("heavekit "));
-  for (const char* sub : {"", "variance", "response", "verify", "optimize", "sweep", "merge", "lookup"}) {
+  for (const char* sub : {"", "variance", "response", "verify", "optimize", "sweep", "merge", "lookup", "simulate", "replay"}) {
     INFO(sub);
     const auto r = run_cli(std::string(sub) + " --help");
     CHECK(r.exit_code == 0);

@@ -12,6 +12,7 @@
 #include "evaluation_cli.h"
 #include "io/atomic_file.h"
 #include "io/csv.h"
+#include "sim/offline.h"
 #include "sim/report.h"
 
 namespace heavekit::cli {
@@ -139,7 +140,11 @@ Command add_replay_command(CLI::App& root) {
       options.estimator_window = 2048;
       while (options.estimator_window > 256 && 3.0 * options.estimator_window / 4.0 > duration) options.estimator_window /= 2;
     }
-    nlohmann::json report = evaluate(o->evaluation, options, accel, reference, rate, true);
+    std::vector<double> motion(accel.size());
+    for (std::size_t k = 0; k < accel.size(); ++k) motion[k] = accel[k] - units::standard_gravity_m_s2;
+    const double peak = o->omega_p ? *o->omega_p : sim::dominant_frequency(motion, rate, 0.15);
+    const std::vector<double> yardstick = sim::zero_phase_heave(motion, rate, 0.5 * peak, 2.0 * peak);
+    nlohmann::json report = evaluate(o->evaluation, options, accel, reference, rate, true, yardstick);
     report["record"] = {{"file", o->csv},
                         {"accel_columns", split_names(o->accel_cols)},
                         {"reference_column", o->reference_col},
@@ -148,6 +153,8 @@ Command add_replay_command(CLI::App& root) {
                         {"length_scale", o->length_scale},
                         {"reference_delay_s", o->reference_delay_s},
                         {"duration_s", duration},
+                        {"dominant_omega_rad_s", peak},
+                        {"offline_yardstick", "zero-phase FFT double integration over 0.5-2 x dominant_omega_rad_s (non-causal)"},
                         {"sigma2_source", o->sigma2 ? "--sigma2" : o->noise_density ? "--noise-density" : "estimated from the record"}};
     if (o->evaluation.json) {
       std::cout << report.dump(2) << "\n";

@@ -91,7 +91,7 @@ Command add_simulate_command(CLI::App& root) {
   app->add_option("--vessel-damping", o->vessel_damping, "the RAO's damping ratio")->check(finite_in(0.01, 2));
   app->add_option("--duration", o->duration, "record length [s]")->check(finite_in(60, 86400));
   app->add_option("--rate", o->rate, "IMU sample rate [Hz]")->check(finite_in(5, 2000));
-  app->add_option("--seed", o->seed, "random seed of the sea and the IMU");
+  app->add_option("--seed", o->seed, "random seed of the sea and the IMU")->check(CLI::NonNegativeNumber);
   app->add_option("--noise-density", o->noise_density, "IMU white noise, data-sheet density [µg/√Hz]")->check(finite_in(0, 1e5));
   app->add_option("--sigma2", o->sigma2, "IMU white noise σn² [(m/s²)²·s], Snn(ω) = σn²")->check(finite_in(0, 1));
   app->add_option("--noise-per-sample", o->noise_per_sample, "IMU white noise as per-sample variance [(m/s²)²]")

@@ -7,6 +7,7 @@
 #include "codegen/table_reader.h"
 #include "commands.h"
 #include "io/atomic_file.h"
+#include "sim/offline.h"
 #include "sim/report.h"
 
 namespace heavekit::cli {
@@ -35,6 +36,9 @@ void EvaluationCli::add_to(CLI::App& app, const std::string& series_flag) {
   app.add_option("--tables", tables, "table JSON written by `heavekit sweep`")->capture_default_str();
   app.add_option("--estimator-window", estimator_window, "sea-state estimator window in samples at 4 Hz: 256, 512, 1024, 2048")
       ->capture_default_str();
+  app.add_option("--settling-cycles", settling_cycles, "scoring starts this many 1/ωc after the filter's (re)start")
+      ->check(finite_in(1, 100))
+      ->capture_default_str();
   app.add_flag("--json", json, "print the report as JSON");
   app.add_option(series_flag, series_path, "write the time series (reference, each filter's heave, estimates, status) as CSV");
   app.add_option("--series-rate", series_rate_hz, "rows per second in the time-series CSV [Hz]")
@@ -55,11 +59,13 @@ sim::RunOptions EvaluationCli::run_options() const {
   if (o.families.empty()) throw std::invalid_argument("--filters is empty");
   o.adaptive = !fixed;
   o.estimator_window = estimator_window;
+  o.settling_cycles = settling_cycles;
   return o;
 }
 
 nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const std::vector<double>& accelerometer,
-                        const std::vector<double>& reference, double rate, bool remove_reference_mean) {
+                        const std::vector<double>& reference, double rate, bool remove_reference_mean,
+                        const std::vector<double>& yardstick) {
   if (const std::string e = options.validate(); !e.empty()) throw std::invalid_argument(e);
   const codegen::LoadedTables tables = codegen::load_tables(io::read_file(cli.tables), cli.tables);
   const std::vector<sim::FilterRun> runs = sim::run_filters(tables.view(), accelerometer, rate, options);
@@ -71,11 +77,21 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
   }
   nlohmann::json report;
   report["filters"] = sim::filters_report(runs, scores);
+  if (!yardstick.empty())
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      if (!scores[i].settled) continue;
+      const auto begin = static_cast<std::size_t>(std::llround(scores[i].settling_time_s * rate));
+      const double yard = sim::rms_difference(yardstick, reference, begin, std::min(yardstick.size(), reference.size()));
+      nlohmann::json& f = report["filters"][json_name(runs[i].family)];
+      f["offline_yardstick_rms_m"] = yard;
+      f["rms_pct_of_offline_yardstick"] = 100.0 * scores[i].rms_m / yard;
+    }
   report["run"] = {{"mode", options.adaptive ? "adaptive" : "fixed"},
                    {"design_sigma2_m2_s3", options.sigma2_m2_s3},
                    {"nominal_omega_p_rad_s", options.nominal_omega_p_rad_s},
                    {"nominal_amplitude_m", options.nominal_amplitude_m},
                    {"estimator_window_samples", options.estimator_window},
+                   {"settling_cycles", options.settling_cycles},
                    {"sample_rate_hz", rate},
                    {"samples", accelerometer.size()},
                    {"tables", tables.generated}};

@@ -16,6 +16,7 @@ struct EvaluationCli {
   bool fixed = false;
   std::string tables = "tables/heave_tables.json";
   std::size_t estimator_window = 2048;
+  double settling_cycles = 16.0;
   bool json = false;
   std::string series_path;  // time series CSV, empty: none
   double series_rate_hz = 10.0;
@@ -28,8 +29,10 @@ struct EvaluationCli {
 
 // Runs the filters over `accelerometer_m_s2` through the tables, scores each against
 // `reference_m`, writes the series file if asked, and returns {"filters": ..., "run": ...}.
+// A non-empty `yardstick_m` (sim/offline.h) is scored over each filter's window too.
 nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const std::vector<double>& accelerometer_m_s2,
-                        const std::vector<double>& reference_m, double sample_rate_hz, bool remove_reference_mean);
+                        const std::vector<double>& reference_m, double sample_rate_hz, bool remove_reference_mean,
+                        const std::vector<double>& yardstick_m = {});
 
 // A CLI11 check: a finite number within [lo, hi].
 CLI::Validator finite_in(double lo, double hi);

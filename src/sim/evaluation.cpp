@@ -16,6 +16,8 @@ std::string RunOptions::validate() const {
     return "omega_p_rad_s must be in (0, 10) rad/s, got " + std::to_string(nominal_omega_p_rad_s);
   if (!(nominal_amplitude_m > 0.0 && nominal_amplitude_m < 100.0))
     return "amplitude_m must be in (0, 100) m, got " + std::to_string(nominal_amplitude_m);
+  if (!(settling_cycles >= 1.0 && settling_cycles <= 100.0))
+    return "settling cycles must be in [1, 100], got " + std::to_string(settling_cycles);
   if (estimator_window != 256 && estimator_window != 512 && estimator_window != 1024 && estimator_window != 2048)
     return "estimator window must be 256, 512, 1024 or 2048 samples, got " + std::to_string(estimator_window);
   return {};
@@ -34,7 +36,12 @@ FilterRun run_one(const runtime::DesignTableView& table, const std::vector<doubl
   ao.adapt = o.adaptive;
   ao.sea.default_omega_p_rad_s = o.nominal_omega_p_rad_s;
   ao.sea.default_amplitude_m = o.nominal_amplitude_m;
+  // Shorter windows (for short records) keep the default's proportions: 16 spectra per
+  // window, averaging and smoothing time constants scaled with the window.
   ao.sea.update_every = N / 16;
+  ao.sea.spectrum_time_constant_s *= double(N) / 2048.0;
+  ao.sea.estimate_time_constant_s *= double(N) / 2048.0;
+  ao.settling_cycles = o.settling_cycles;
   auto filter = std::make_unique<runtime::AdaptiveHeaveFilter<double, N>>(table, ao);
   FilterRun r;
   r.family = family;

@@ -17,6 +17,7 @@ struct RunOptions {
   double nominal_amplitude_m = 1.0;
   std::size_t estimator_window = 2048;  // samples at 4 Hz: 256, 512, 1024 or 2048
   double gravity_m_s2 = 9.80665;        // the runtime's nominal g
+  double settling_cycles = 16.0;        // the filter counts as settling for this many 1/ωc
 
   std::string validate() const;  // empty when valid
 };

@@ -125,6 +125,13 @@ std::string report_text(const nlohmann::json& r) {
                   num(f["omega_c_mean_rad_s"], "%.4f").c_str());
     out << line;
   }
+  for (Family family : all_families) {
+    const std::string name = json_name(family);
+    if (r.at("filters").contains(name) && r["filters"][name].contains("offline_yardstick_rms_m"))
+      out << "offline zero-phase integration (non-causal yardstick) over " << name << "'s window: rms "
+          << num(r["filters"][name]["offline_yardstick_rms_m"], "%.4f") << " m; " << name << " at "
+          << num(r["filters"][name]["rms_pct_of_offline_yardstick"], "%.0f") << " % of it\n";
+  }
   if (r.contains("truth"))
     out << "truth: wp " << num(r["truth"]["omega_p_rad_s"], "%.3f") << " rad/s, Ap " << num(r["truth"]["amplitude_m"], "%.3f")
         << " m\n";

@@ -1,0 +1,307 @@
+// The simulation models (spectra, vessel, synthesis, IMU, sea-state change), the scoring,
+// and each named scenario's documented behaviour, through the code `simulate` runs.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numeric>
+
+#include "../tables/heave_tables.hpp"
+#include "codegen/table_reader.h"
+#include "heavekit/runtime/adaptive_heave_filter.h"
+#include "io/atomic_file.h"
+#include "sim/evaluation.h"
+#include "sim/scenario.h"
+
+using namespace heavekit;
+
+namespace {
+
+double integral(const std::function<double(double)>& f, double lo, double hi, int n = 200000) {
+  double sum = 0.0, h = (hi - lo) / n;
+  for (int i = 0; i < n; ++i) sum += f(lo + (i + 0.5) * h) * h;
+  return sum;
+}
+
+double variance(const std::vector<double>& x, std::size_t begin = 0, std::size_t end = 0) {
+  if (end == 0) end = x.size();
+  double mean = 0.0, square = 0.0;
+  for (std::size_t k = begin; k < end; ++k) mean += x[k] / double(end - begin);
+  for (std::size_t k = begin; k < end; ++k) square += (x[k] - mean) * (x[k] - mean) / double(end - begin);
+  return square;
+}
+
+const codegen::LoadedTables& json_tables() {
+  static const codegen::LoadedTables t =
+      codegen::load_tables(io::read_file(std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json"), "heave_tables.json");
+  return t;
+}
+
+struct ScenarioResult {
+  sim::Scenario scenario;
+  sim::Trial trial;
+  std::vector<sim::FilterRun> runs;
+  std::vector<sim::Score> scores;
+  const sim::Score& of(Family f) const {
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      if (runs[i].family == f) return scores[i];
+    throw std::logic_error("family not run");
+  }
+};
+
+ScenarioResult run_scenario(const std::string& name) {
+  ScenarioResult r;
+  r.scenario = sim::scenario(name);
+  r.trial = sim::run_trial(r.scenario);
+  sim::RunOptions o;
+  o.sigma2_m2_s3 = r.scenario.imu.sigma2_m2_s3;
+  r.runs = sim::run_filters(json_tables().view(), r.trial.accelerometer_m_s2, r.scenario.sample_rate_hz, o);
+  for (const auto& run : r.runs) r.scores.push_back(sim::score(run, r.trial.truth.heave_m, r.scenario.sample_rate_hz));
+  return r;
+}
+
+// Finite everywhere, and after settling never beyond twice the largest true heave.
+void check_sane(const ScenarioResult& r) {
+  double largest = 0.0;
+  for (double x : r.trial.truth.heave_m) largest = std::max(largest, std::fabs(x));
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    INFO(json_name(r.runs[i].family));
+    const auto& run = r.runs[i];
+    bool finite = true;
+    double worst = 0.0;
+    for (std::size_t k = 0; k < run.heave_m.size(); ++k) {
+      finite = finite && std::isfinite(run.heave_m[k]);
+      if (double(k) >= r.scores[i].settling_time_s * r.scenario.sample_rate_hz) worst = std::max(worst, std::fabs(run.heave_m[k]));
+    }
+    CHECK(finite);
+    CHECK(r.scores[i].settled);
+    CHECK(worst < 2.0 * largest + 0.1);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("JONSWAP as DNV-RP-C205 defines it: 4√m0 = Hs within 1 % for γ from 1 to 7, and γ = 1 is Pierson-Moskowitz") {
+  for (double gamma : {1.0, 2.0, 3.3, 5.0, 7.0}) {
+    const double m0 = integral([&](double w) { return sea::jonswap(w, 6.0, 0.63, gamma); }, 0.05, 20.0);
+    INFO("γ = " << gamma);
+    CHECK(4.0 * std::sqrt(m0) == Approx(6.0).epsilon(0.01));
+  }
+  CHECK(sea::jonswap(0.7, 3.0, 0.6, 1.0) == Approx(sea::pierson_moskowitz(0.7, 3.0, 0.6)).epsilon(1e-14));
+  // Two systems add: 16 (m0,1 + m0,2) = Hs1² + Hs2².
+  sea::SeaSpectrum two;
+  two.systems[0] = {2.0, 0.39, 6.0};
+  two.systems[1] = {3.0, 0.9, 3.3};
+  const double m0 = integral([&](double w) { return two.density(w); }, 0.05, 20.0);
+  CHECK(16.0 * m0 == Approx(4.0 + 9.0).epsilon(0.02));
+}
+
+TEST_CASE("vessel RAO: unit gain for long waves, 1/(2ζ) at resonance, −90° there, and none is identity") {
+  const sim::VesselResponse rao{true, 8.0, 0.4};
+  const double wn = 2.0 * M_PI / 8.0;
+  CHECK(std::abs(rao.at(1e-6)) == Approx(1.0).epsilon(1e-9));
+  CHECK(std::abs(rao.at(wn)) == Approx(1.0 / 0.8).epsilon(1e-12));
+  CHECK(std::arg(rao.at(wn)) == Approx(-M_PI / 2).epsilon(1e-12));
+  CHECK(std::abs(rao.at(10 * wn)) < 0.011);
+  CHECK(std::abs(sim::VesselResponse{}.at(3.0)) == 1.0);
+}
+
+TEST_CASE("synthesis: the phasor recurrence equals direct evaluation, derivatives match differences, variance is m0") {
+  const auto components = sea::draw_components([](double w) { return sea::jonswap(w, 4.0, 0.7); }, 0.25, 3.4, 300, 3);
+  const double rate = 50.0;
+  const auto r = sea::evaluate(components, 200000, rate);  // 4000 s
+  double worst = 0.0;
+  for (std::size_t k : {std::size_t(0), std::size_t(1023), std::size_t(77777), std::size_t(199999)}) {
+    double x = 0.0;
+    for (const auto& c : components) x += c.amplitude_m * std::sin(c.omega_rad_s * double(k) / rate + c.phase_rad);
+    worst = std::max(worst, std::fabs(x - r.heave_m[k]));
+  }
+  CHECK(worst < 1e-10);
+  const double h = 1.0 / rate;
+  double dv = 0.0, da = 0.0, scale = 0.0;
+  for (std::size_t k = 1; k + 1 < 5000; ++k) {
+    dv = std::max(dv, std::fabs((r.heave_m[k + 1] - r.heave_m[k - 1]) / (2 * h) - r.velocity_m_s[k]));
+    da = std::max(da, std::fabs((r.heave_m[k + 1] - 2 * r.heave_m[k] + r.heave_m[k - 1]) / (h * h) - r.acceleration_m_s2[k]));
+    scale = std::max(scale, std::fabs(r.acceleration_m_s2[k]));
+  }
+  CHECK(dv < 2e-3 * scale);
+  CHECK(da < 5e-3 * scale);
+  CHECK(variance(r.heave_m) == Approx(1.0).epsilon(0.1));  // m0 = (Hs/4)² = 1 m²
+}
+
+TEST_CASE("sea-state change: blended derivatives are exact, and the variance moves from the first sea to the second") {
+  sim::Scenario s = sim::scenario("sea-state-change");
+  s.duration_s = 3600.0;
+  s.change->start_s = 1200.0;
+  s.change->duration_s = 200.0;
+  s.sample_rate_hz = 20.0;
+  const sim::Trial t = sim::run_trial(s);
+  const double h = 1.0 / s.sample_rate_hz;
+  double worst = 0.0, scale = 0.0;
+  for (std::size_t k = 23900; k < 28100; ++k) {  // through the change
+    const double second = (t.truth.heave_m[k + 1] - 2 * t.truth.heave_m[k] + t.truth.heave_m[k - 1]) / (h * h);
+    worst = std::max(worst, std::fabs(second - t.truth.acceleration_m_s2[k]));
+    scale = std::max(scale, std::fabs(t.truth.acceleration_m_s2[k]));
+  }
+  CHECK(worst < 2e-2 * scale);
+  const double before = variance(t.truth.heave_m, 0, 24000), after = variance(t.truth.heave_m, 30000, 72000);
+  const auto a = sim::heave_truth(s.sea, s.vessel, s.band_low_rad_s(), s.band_high_rad_s());
+  const auto b = sim::heave_truth(s.change->to, s.vessel, s.band_low_rad_s(), s.band_high_rad_s());
+  CHECK(std::sqrt(2 * before) == Approx(a.amplitude_m).epsilon(0.15));
+  CHECK(std::sqrt(2 * after) == Approx(b.amplitude_m).epsilon(0.15));
+}
+
+TEST_CASE("IMU after eq. (1): gravity and scale, per-sample noise σn²·fs, bias random walk q_b·t, quantization") {
+  const std::vector<double> still(400000, 0.0);
+  sim::ImuModel imu;
+  imu.sigma2_m2_s3 = 1e-6;
+  imu.bias_m_s2 = 0.02;
+  imu.scale_error = 0.01;
+  const auto a = sim::measure(imu, still, 100.0, 4);
+  double mean = std::accumulate(a.begin(), a.end(), 0.0) / double(a.size());
+  CHECK(mean == Approx(1.01 * imu.gravity_m_s2 + 0.02).margin(1e-4));  // noise: σd/√n = 1.6e-5
+  CHECK(variance(a) == Approx(1e-6 * 100.0).epsilon(0.01));  // σd² = σn² fs = 0.01² (m/s²)²
+
+  sim::ImuModel walk;
+  walk.sigma2_m2_s3 = 0.0;
+  walk.bias_random_walk_m2_s5 = 1e-6;
+  std::vector<double> ends;
+  for (std::uint64_t seed = 0; seed < 400; ++seed) ends.push_back(sim::measure(walk, std::vector<double>(1000, 0.0), 10.0, seed).back());
+  CHECK(variance(ends) == Approx(1e-6 * 99.9).epsilon(0.2));  // q_b · t after 999 steps of 0.1 s
+
+  sim::ImuModel q;
+  q.sigma2_m2_s3 = 1e-4;
+  q.quantization_m_s2 = 0.01;
+  for (double x : sim::measure(q, std::vector<double>(1000, 0.3), 100.0, 1))
+    CHECK(std::fabs(x / 0.01 - std::round(x / 0.01)) < 1e-9);
+
+  sim::ImuModel bad;
+  bad.sigma2_m2_s3 = -1.0;
+  CHECK_THAT(bad.validate(), Catch::Contains("imu.sigma2_m2_s3"));
+}
+
+TEST_CASE("scenarios: every name builds and validates; unknown names and bad fields are named") {
+  for (const auto& name : sim::scenario_names()) {
+    INFO(name);
+    CHECK(sim::scenario(name).validate().empty());
+  }
+  CHECK_THROWS_WITH(sim::scenario("typhoon"), Catch::Contains("typhoon") && Catch::Contains("paper-table1"));
+  sim::Scenario s = sim::scenario("paper-table1");
+  s.sea.systems[0].hs_m = NAN;
+  CHECK_THAT(s.validate(), Catch::Contains("sea.systems[0].hs_m"));
+  s = sim::scenario("paper-table1");
+  s.duration_s = 10.0;
+  CHECK_THAT(s.validate(), Catch::Contains("duration_s"));
+  s = sim::scenario("sea-state-change");
+  s.change->start_s = 5300.0;
+  CHECK_THAT(s.validate(), Catch::Contains("change"));
+}
+
+TEST_CASE("scoring: a known lag, offset and spec share are measured as such") {
+  const double rate = 100.0;
+  sim::FilterRun run;
+  std::vector<double> truth;
+  for (int k = 0; k < 60000; ++k) {
+    const double t = k / rate;
+    truth.push_back(2.0 * std::sin(0.6 * t));
+    run.heave_m.push_back(2.0 * std::sin(0.6 * (t - 0.3)));  // 0.3 s late
+    run.status.push_back(t < 100.0 ? runtime::heave_settling : 0u);
+    run.omega_p_rad_s.push_back(0.6f);
+    run.amplitude_m.push_back(2.0f);
+    run.omega_c_rad_s.push_back(0.05f);
+  }
+  const sim::Score s = sim::score(run, truth, rate);
+  CHECK(s.settled);
+  CHECK(s.settling_time_s == Approx(100.0));
+  CHECK(s.best_lag_s == Approx(0.3).margin(0.002));
+  CHECK(s.rms_m == Approx(2.0 * 2.0 * std::sin(0.6 * 0.3 / 2) / std::sqrt(2.0)).epsilon(0.01));
+  CHECK(s.spec_tolerance_m == Approx(0.1).epsilon(1e-3));  // 5 % of Ap = 2 m
+  // e = 4 sin(0.09) cos(0.6t − 0.09): |e| ≤ 0.1 for a share (2/π) asin(0.1 / (4 sin 0.09)) of the time.
+  CHECK(s.within_spec_share == Approx(2 / M_PI * std::asin(0.1 / (4 * std::sin(0.09)))).margin(0.002));
+}
+
+TEST_CASE("fixed designs come from the generated tables: the compiled header and the JSON give the same design") {
+  const std::vector<double> a(20000, 9.80665);
+  sim::RunOptions o;
+  o.adaptive = false;
+  o.sigma2_m2_s3 = 3e-5;
+  o.nominal_omega_p_rad_s = 0.7;
+  o.nominal_amplitude_m = 2.5;
+  const auto runs = sim::run_filters(json_tables().view(), a, 100.0, o);
+  for (const auto& run : runs) {
+    const auto header = runtime::lookup_design(runtime::view_of<tables::Table>(), codegen::runtime_family(run.family), 0.7, 2.5, 3e-5);
+    CHECK(run.omega_c_rad_s.back() == Approx(header.design.omega_c_rad_s).epsilon(1e-6));
+  }
+}
+
+TEST_CASE("paper-table1: pole-zero at most 50 % of the standard filter's RMS; every correction beats the standard") {
+  const auto r = run_scenario("paper-table1");
+  check_sane(r);
+  const double standard = r.of(Family::standard).rms_m;
+  WARN("paper-table1 RMS % of standard: lead-lag " << 100 * r.of(Family::lead_lag).rms_m / standard << ", zero displacement "
+                                                  << 100 * r.of(Family::zero_displacement).rms_m / standard << ", pole-zero "
+                                                  << 100 * r.of(Family::pole_zero).rms_m / standard);
+  for (const auto& s : r.scores) CHECK(s.settled);
+  CHECK(r.of(Family::pole_zero).rms_m <= 0.5 * standard);
+  CHECK(r.of(Family::pole_zero).max_m <= 0.5 * r.of(Family::standard).max_m);
+  CHECK(r.of(Family::pole_zero).rms_m < r.of(Family::zero_displacement).rms_m);
+  CHECK(r.of(Family::lead_lag).rms_m < standard);
+  CHECK(r.of(Family::zero_displacement).rms_m < standard);
+  // The standard filter leads (its phase error is positive), the pole-zero hardly.
+  CHECK(r.of(Family::standard).best_lag_s < -0.05);
+  CHECK(std::fabs(r.of(Family::pole_zero).best_lag_s) < 0.02);
+  CHECK(r.of(Family::pole_zero).within_spec_share > 0.9);
+}
+
+TEST_CASE("long swell (20 s) and short wind sea (5 s): ωp and Ap estimated within 5 % and 10 %, pole-zero best") {
+  for (const char* name : {"long-swell", "wind-sea"}) {
+    INFO(name);
+    const auto r = run_scenario(name);
+    check_sane(r);
+    const auto truth = sim::heave_truth(r.scenario.sea, r.scenario.vessel, r.scenario.band_low_rad_s(), r.scenario.band_high_rad_s());
+    const auto& pz = r.of(Family::pole_zero);
+    CHECK(pz.omega_p_mean_rad_s == Approx(truth.omega_p_rad_s).epsilon(0.05));
+    CHECK(pz.amplitude_mean_m == Approx(truth.amplitude_m).epsilon(0.1));
+    for (const auto& s : r.scores) CHECK(pz.rms_m <= s.rms_m);
+  }
+}
+
+TEST_CASE("bimodal sea: single-frequency phase corrections lose; lead-lag falls behind the standard filter") {
+  const auto r = run_scenario("bimodal");
+  check_sane(r);
+  // Documented in docs/simulation.md: the lead-lag filter corrects the phase at one
+  // frequency and amplifies the other system's error.
+  CHECK(r.of(Family::lead_lag).rms_m > r.of(Family::standard).rms_m);
+  CHECK(r.of(Family::zero_displacement).rms_m < r.of(Family::standard).rms_m);
+  CHECK(r.of(Family::pole_zero).rms_m < r.of(Family::standard).rms_m);
+}
+
+TEST_CASE("sea-state change: the estimate re-converges within 1200 s of the change's end, errors stay small") {
+  const auto r = run_scenario("sea-state-change");
+  check_sane(r);
+  const auto& s = r.scenario;
+  const auto after = sim::heave_truth(s.change->to, s.vessel, s.band_low_rad_s(), s.band_high_rad_s());
+  const std::size_t from = std::size_t((s.change->start_s + s.change->duration_s + 1200.0) * s.sample_rate_hz);
+  for (const auto& run : r.runs) {
+    INFO(json_name(run.family));
+    for (std::size_t k = from; k < run.omega_p_rad_s.size(); k += 1000) {
+      CHECK(run.omega_p_rad_s[k] == Approx(after.omega_p_rad_s).epsilon(0.06));
+      CHECK(run.amplitude_m[k] == Approx(after.amplitude_m).epsilon(0.12));
+    }
+  }
+  // Over the last 1800 s, the pole-zero filter's RMS error is below 2 % of the new Hs.
+  const std::size_t tail = std::size_t((s.duration_s - 1800.0) * s.sample_rate_hz);
+  double sum = 0.0;
+  const auto& pz = r.runs[3].heave_m;
+  for (std::size_t k = tail; k < pz.size(); ++k) sum += std::pow(pz[k] - r.trial.truth.heave_m[k], 2);
+  CHECK(std::sqrt(sum / double(pz.size() - tail)) < 0.02 * s.change->to.systems[0].hs_m);
+}
+
+TEST_CASE("calm sea: no runaway, calm reported, the output within 5 cm almost always") {
+  const auto r = run_scenario("calm");
+  check_sane(r);
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    INFO(json_name(r.runs[i].family));
+    CHECK((r.scores[i].status_seen & runtime::heave_calm_sea));
+    CHECK(r.scores[i].within_spec_share > 0.95);
+    CHECK(r.scores[i].max_m < 0.15);
+  }
+}
