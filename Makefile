@@ -5,7 +5,7 @@ JOBS        ?= $(shell nproc 2>/dev/null || echo 2)
 WERROR      ?= $(if $(CI),ON,OFF)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test tables test-sanitize bench clean
+.PHONY: all deps configure build test tables test-sanitize bench notebooks clean
 
 all: build
 
@@ -28,6 +28,10 @@ test-sanitize: deps
 	@cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHEAVEKIT_SANITIZE=ON -DHEAVEKIT_WERROR=$(WERROR) -DHEAVEKIT_BENCHMARKS=OFF > /dev/null
 	@cmake --build $(ASAN_DIR) -j $(JOBS)
 	@cd $(ASAN_DIR) && ctest --output-on-failure -j $(JOBS)
+
+notebooks: build
+	@scripts/install-deps.sh notebooks
+	@scripts/run-notebooks.sh
 
 bench: build
 	@$(BUILD_DIR)/bin/heavekit_bench

@@ -11,7 +11,7 @@
 namespace heavekit::cli {
 namespace {
 
-nlohmann::json to_json(const laws::VerifyReport& report) {
+nlohmann::json to_json(const laws::VerifyReport& report, bool series) {
   nlohmann::json j;
   j["tolerance"] = report.tolerance;
   j["checks"] = nlohmann::json::array();
@@ -27,6 +27,14 @@ nlohmann::json to_json(const laws::VerifyReport& report) {
     if (!c.reason.empty()) item["reason"] = c.reason;
     if (c.holds_below_ratio) item["holds_below_ratio"] = *c.holds_below_ratio;
     if (c.convergence_order) item["convergence_order"] = *c.convergence_order;
+    if (series) {
+      nlohmann::json ratios = nlohmann::json::array(), errors = nlohmann::json::array();
+      for (const auto& [r, e] : c.deviations) {
+        ratios.push_back(r);
+        errors.push_back(std::isfinite(e) ? nlohmann::json(e) : nlohmann::json("inf"));
+      }
+      item["series"] = {{"omega_c_over_omega_p", ratios}, {"rel_error", errors}};
+    }
     j["checks"].push_back(item);
   }
   for (const auto& p : report.properties)
@@ -68,7 +76,7 @@ std::string to_table(const laws::VerifyReport& report, double seconds) {
 Command add_verify_command(CLI::App& root) {
   struct Options {
     laws::VerifyOptions verify;
-    bool json = false;
+    bool json = false, series = false;
     std::string out;
   };
   auto opt = std::make_shared<Options>();
@@ -79,13 +87,14 @@ Command add_verify_command(CLI::App& root) {
   app->add_option("--R", opt->verify.error_scale_factor, "error scale factor R of (21), (22); default: computed (see docs)");
   app->add_option("--gamma", opt->verify.jonswap_gamma, "JONSWAP peak enhancement for computing R")->capture_default_str();
   app->add_flag("--json", opt->json, "print JSON");
+  app->add_flag("--series", opt->series, "with --json: every check's deviation at every grid point, for plotting");
   app->add_option("--out", opt->out, "write to this file (atomically) instead of stdout");
   auto run = [opt]() {
     if (const std::string bad = opt->verify.validate(); !bad.empty()) throw std::invalid_argument(bad);
     const auto start = std::chrono::steady_clock::now();
     const laws::VerifyReport report = laws::verify_laws(opt->verify);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    emit(opt->json ? to_json(report).dump(2) + "\n" : to_table(report, seconds), opt->out);
+    emit(opt->json ? to_json(report, opt->series).dump(2) + "\n" : to_table(report, seconds), opt->out);
     return 0;
   };
   return {app, run};

@@ -117,6 +117,7 @@ Check CheckBuilder::finish(double tolerance, const std::string& reason_if_disagr
     holds = r;
   }
   if (c.kind != CheckKind::exact && holds > 0.0) c.holds_below_ratio = holds;
+  c.deviations = points;
   if (c.kind != CheckKind::asymptote) {
     c.agree = c.max_rel_error <= tolerance;
   } else {

@@ -42,6 +42,7 @@ struct Check {
   std::string reason;                       // why, for every disagree; a note otherwise
   std::optional<double> holds_below_ratio;  // asymptotes: within tolerance for ωc/ωp below this
   std::optional<double> convergence_order;  // asymptotes: deviation ∝ (ωc/ωp)^order
+  std::vector<std::pair<double, double>> deviations;  // every point: (ωc/ωp, relative error), by ratio
 };
 
 struct FilterProperty {
