@@ -95,6 +95,8 @@ Command add_replay_command(CLI::App& root) {
   app->add_option("--amplitude", o->amplitude, "nominal Ap [m] (--fixed needs it)")->check(finite_in(1e-4, 100));
   o->evaluation.estimator_window = 0;  // 0: chosen from the record's length
   o->evaluation.add_to(*app, "--series");
+  app->get_option("--estimator-window")
+      ->description("sea-state estimator window in samples at 4 Hz: 256, 512, 1024, 2048; 0: the longest the record holds three times");
   auto run = [o]() {
     if (o->sigma2 && o->noise_density) throw std::invalid_argument("give --sigma2 or --noise-density, not both");
     sim::RunOptions options = o->evaluation.run_options();
