@@ -130,8 +130,8 @@ TEST_CASE("synthesis: the phasor recurrence equals direct evaluation, derivative
 TEST_CASE("sea-state change: blended derivatives are exact, and the variance moves from the first sea to the second") {
   sim::Scenario s = sim::scenario("sea-state-change");
   s.duration_s = 3600.0;
-  s.change->start_s = 1200.0;
-  s.change->duration_s = 200.0;
+  s.changes[0].start_s = 1200.0;
+  s.changes[0].duration_s = 200.0;
   s.sample_rate_hz = 20.0;
   const sim::Trial t = sim::run_trial(s);
   const double h = 1.0 / s.sample_rate_hz;
@@ -144,7 +144,7 @@ TEST_CASE("sea-state change: blended derivatives are exact, and the variance mov
   CHECK(worst < 2e-2 * scale);
   const double before = variance(t.truth.heave_m, 0, 24000), after = variance(t.truth.heave_m, 30000, 72000);
   const auto a = sim::heave_truth(s.sea, s.vessel, s.band_low_rad_s(), s.band_high_rad_s());
-  const auto b = sim::heave_truth(s.change->to, s.vessel, s.band_low_rad_s(), s.band_high_rad_s());
+  const auto b = sim::heave_truth(s.changes[0].to, s.vessel, s.band_low_rad_s(), s.band_high_rad_s());
   CHECK(std::sqrt(2 * before) == Approx(a.amplitude_m).epsilon(0.15));
   CHECK(std::sqrt(2 * after) == Approx(b.amplitude_m).epsilon(0.15));
 }
@@ -191,7 +191,7 @@ TEST_CASE("scenarios: every name builds and validates; unknown names and bad fie
   s.duration_s = 10.0;
   CHECK_THAT(s.validate(), Catch::Contains("duration_s"));
   s = sim::scenario("sea-state-change");
-  s.change->start_s = 5300.0;
+  s.changes[0].start_s = 5300.0;
   CHECK_THAT(s.validate(), Catch::Contains("change"));
 }
 
@@ -278,8 +278,8 @@ TEST_CASE("sea-state change: the estimate re-converges within 1200 s of the chan
   const auto r = run_scenario("sea-state-change");
   check_sane(r);
   const auto& s = r.scenario;
-  const auto after = sim::heave_truth(s.change->to, s.vessel, s.band_low_rad_s(), s.band_high_rad_s());
-  const std::size_t from = std::size_t((s.change->start_s + s.change->duration_s + 1200.0) * s.sample_rate_hz);
+  const auto after = sim::heave_truth(s.changes[0].to, s.vessel, s.band_low_rad_s(), s.band_high_rad_s());
+  const std::size_t from = std::size_t((s.changes[0].start_s + s.changes[0].duration_s + 1200.0) * s.sample_rate_hz);
   for (const auto& run : r.runs) {
     INFO(json_name(run.family));
     for (std::size_t k = from; k < run.omega_p_rad_s.size(); k += 1000) {
@@ -292,7 +292,7 @@ TEST_CASE("sea-state change: the estimate re-converges within 1200 s of the chan
   double sum = 0.0;
   const auto& pz = r.runs[3].heave_m;
   for (std::size_t k = tail; k < pz.size(); ++k) sum += std::pow(pz[k] - r.trial.truth.heave_m[k], 2);
-  CHECK(std::sqrt(sum / double(pz.size() - tail)) < 0.02 * s.change->to.systems[0].hs_m);
+  CHECK(std::sqrt(sum / double(pz.size() - tail)) < 0.02 * s.changes[0].to.systems[0].hs_m);
 }
 
 TEST_CASE("calm sea: no runaway, calm reported, the output within 5 cm almost always") {

@@ -59,11 +59,12 @@ sim::Scenario build(const SimulateOptions& o) {
   set_if(o.scale_error, s.imu.scale_error);
   set_if(o.quantization, s.imu.quantization_m_s2);
   if (o.change_hs || o.change_tp || o.change_start || o.change_duration) {
-    if (!s.change) s.change = sim::SeaStateChange{s.sea, s.duration_s / 2.0, 300.0};
-    set_if(o.change_hs, s.change->to.systems[0].hs_m);
-    if (o.change_tp) s.change->to.systems[0].omega_p_rad_s = sea::omega_p_from_period(*o.change_tp);
-    set_if(o.change_start, s.change->start_s);
-    set_if(o.change_duration, s.change->duration_s);
+    if (s.changes.empty()) s.changes.push_back(sim::SeaStateChange{s.sea, s.duration_s / 2.0, 300.0});
+    sim::SeaStateChange& change = s.changes.front();  // the options set the (first) change
+    set_if(o.change_hs, change.to.systems[0].hs_m);
+    if (o.change_tp) change.to.systems[0].omega_p_rad_s = sea::omega_p_from_period(*o.change_tp);
+    set_if(o.change_start, change.start_s);
+    set_if(o.change_duration, change.duration_s);
   }
   if (const std::string e = s.validate(); !e.empty()) throw std::invalid_argument(e);
   return s;

@@ -15,7 +15,9 @@ nlohmann::json status_names(unsigned bits) {
   const std::pair<unsigned, const char*> names[] = {
       {runtime::heave_settling, "settling"},          {runtime::heave_calm_sea, "calm_sea"},
       {runtime::heave_out_of_table, "out_of_table"},  {runtime::heave_sample_rejected, "sample_rejected"},
-      {runtime::heave_gap, "gap"},                    {runtime::heave_design_refused, "design_refused"}};
+      {runtime::heave_gap, "gap"},                    {runtime::heave_design_refused, "design_refused"},
+      {runtime::heave_sensor_stuck, "sensor_stuck"},  {runtime::heave_spike, "spike"},
+      {runtime::heave_saturated, "saturated"},        {runtime::heave_recovering, "recovering"}};
   for (const auto& [bit, name] : names)
     if (bits & bit) j.push_back(name);
   return j;
@@ -89,9 +91,11 @@ nlohmann::json scenario_json(const Scenario& s) {
                    {"seed", s.seed},
                    {"components", s.components},
                    {"band_rad_s", {s.band_low_rad_s(), s.band_high_rad_s()}}};
-  if (s.change) {
-    j["change"] = {{"to", spectrum(s.change->to)}, {"start_s", s.change->start_s}, {"duration_s", s.change->duration_s}};
-    j["truth_after_change"] = truth(s.change->to, s);
+  if (!s.changes.empty()) {
+    j["changes"] = nlohmann::json::array();
+    for (const auto& c : s.changes)
+      j["changes"].push_back({{"to", spectrum(c.to)}, {"start_s", c.start_s}, {"duration_s", c.duration_s}, {"truth", truth(c.to, s)}});
+    j["truth_after_change"] = truth(s.changes.back().to, s);
   }
   return j;
 }

@@ -43,7 +43,7 @@ double peak_range(const Scenario& s, bool low) {
       if (w.hs_m > 0.0) r = low ? std::min(r, w.omega_p_rad_s) : std::max(r, w.omega_p_rad_s);
   };
   visit(s.sea);
-  if (s.change) visit(s.change->to);
+  for (const auto& c : s.changes) visit(c.to);
   return r;
 }
 
@@ -55,8 +55,10 @@ double Scenario::band_high_rad_s() const { return omega_max_rad_s > 0.0 ? omega_
 std::string Scenario::validate() const {
   for (int i = 0; i < 2; ++i) {
     if (auto e = system_error(sea.systems[i], "sea.systems[" + std::to_string(i) + "]"); !e.empty()) return e;
-    if (change)
-      if (auto e = system_error(change->to.systems[i], "change.to.systems[" + std::to_string(i) + "]"); !e.empty()) return e;
+    for (std::size_t c = 0; c < changes.size(); ++c)
+      if (auto e = system_error(changes[c].to.systems[i], "changes[" + std::to_string(c) + "].to.systems[" + std::to_string(i) + "]");
+          !e.empty())
+        return e;
   }
   if (!(sea.systems[0].hs_m > 0.0 || sea.systems[1].hs_m > 0.0)) return "sea: at least one wave system needs hs_m > 0";
   if (!(duration_s >= 60.0 && duration_s <= 86400.0)) return "duration_s must be in [60, 86400] s, got " + std::to_string(duration_s);
@@ -67,9 +69,14 @@ std::string Scenario::validate() const {
     return "vessel.natural_period_s must be in [1, 60] s, got " + std::to_string(vessel.natural_period_s);
   if (vessel.enabled && !(vessel.damping_ratio > 0.0 && vessel.damping_ratio <= 2.0))
     return "vessel.damping_ratio must be in (0, 2], got " + std::to_string(vessel.damping_ratio);
-  if (change && !(change->start_s >= 0.0 && change->duration_s >= 1.0 && change->start_s + change->duration_s <= duration_s))
-    return "change must start at >= 0 s, last >= 1 s and end within duration_s, got start " + std::to_string(change->start_s) +
-           " s, duration " + std::to_string(change->duration_s) + " s";
+  double previous_end = 0.0;
+  for (std::size_t c = 0; c < changes.size(); ++c) {
+    const SeaStateChange& ch = changes[c];
+    if (!(ch.start_s >= previous_end && ch.duration_s >= 1.0 && ch.start_s + ch.duration_s <= duration_s))
+      return "changes[" + std::to_string(c) + "] must start after the previous change, last >= 1 s and end within duration_s, got start " +
+             std::to_string(ch.start_s) + " s, duration " + std::to_string(ch.duration_s) + " s";
+    previous_end = ch.start_s + ch.duration_s;
+  }
   if (!(band_low_rad_s() > 0.0 && band_high_rad_s() > band_low_rad_s()))
     return "the synthesis band [" + std::to_string(band_low_rad_s()) + ", " + std::to_string(band_high_rad_s()) +
            "] rad/s must be increasing and positive";
@@ -106,7 +113,7 @@ Scenario scenario(const std::string& name) {
   } else if (name == "sea-state-change") {
     s.description = "A rising sea: JONSWAP Hs 2 m, Tp 8 s turning into Hs 6 m, Tp 11 s over 300 s from t = 1800 s";
     s.sea = one(2.0, 8.0, 3.3);
-    s.change = SeaStateChange{one(6.0, 11.0, 3.3), 1800.0, 300.0};
+    s.changes = {SeaStateChange{one(6.0, 11.0, 3.3), 1800.0, 300.0}};
     s.duration_s = 5400.0;
   } else if (name == "calm") {
     s.description = "Calm sea: JONSWAP Hs 0.04 m, Tp 6 s: below the estimator's calm threshold";
@@ -170,7 +177,8 @@ Trial run_trial(const Scenario& s) {
   const auto samples = static_cast<std::size_t>(std::llround(s.duration_s * s.sample_rate_hz));
   Trial trial;
   trial.truth = sea::evaluate(components_of(s, s.sea, s.seed), samples, s.sample_rate_hz);
-  if (s.change) blend(trial.truth, sea::evaluate(components_of(s, s.change->to, s.seed + 1), samples, s.sample_rate_hz), *s.change);
+  for (std::size_t c = 0; c < s.changes.size(); ++c)
+    blend(trial.truth, sea::evaluate(components_of(s, s.changes[c].to, s.seed + 3 + c), samples, s.sample_rate_hz), s.changes[c]);
   trial.accelerometer_m_s2 = measure(s.imu, trial.truth.acceleration_m_s2, s.sample_rate_hz, s.seed + 2);
   return trial;
 }

@@ -2,7 +2,6 @@
 // A simulated trial: a sea (optionally changing to another during the run), a vessel, an
 // IMU, and the sampling. Named scenarios are documented in docs/simulation.md.
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,7 +12,8 @@
 
 namespace heavekit::sim {
 
-// The sea turns from `Scenario::sea` into `to` between start_s and start_s + duration_s,
+// The sea turns from the previous one (at first `Scenario::sea`) into `to` between start_s
+// and start_s + duration_s,
 // with power-complementary weights cos θ, sin θ (θ: 0 → π/2, C² in time), so that a
 // change between equal spectra keeps the variance constant.
 struct SeaStateChange {
@@ -26,7 +26,7 @@ struct Scenario {
   std::string name = "custom";
   std::string description;
   sea::SeaSpectrum sea;
-  std::optional<SeaStateChange> change;
+  std::vector<SeaStateChange> changes;  // in time order, not overlapping
   VesselResponse vessel;
   ImuModel imu;
   double duration_s = 3600.0;

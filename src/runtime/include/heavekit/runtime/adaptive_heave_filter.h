@@ -5,9 +5,10 @@
 //   a_z ─► − g ─► sample check ─┬─► sea-state estimator ─► table lookup ─► coefficients
 //                               └─────────────────────────► discrete filter ─► heave
 //
-// Bad samples (NaN, ±Inf, |a_z − g| beyond saturation_m_s2) are rejected: the input is held
-// at the filter's own low-pass estimate (bias plus residual gravity), so the heave estimate
-// coasts on its dynamics instead of integrating a held acceleration; each is counted, and
+// Bad samples (sample_screen.h: NaN, ±Inf, saturated, stuck, spikes) are rejected: the input is
+// replaced by the filter's own low-pass estimate (bias plus residual gravity) plus the harmonic
+// acceleration −ωp² p̂ of its heave estimate, so the estimate coasts through a gap as a wave
+// at ωp instead of integrating a held or zero acceleration; each is counted, and
 // more than gap_limit_samples in a row raise `heave_gap` until good samples return. A new
 // sea-state estimate re-designs the filter through the tables; a design that yields invalid
 // coefficients is refused and the previous one kept. No heap, no exceptions.
@@ -16,6 +17,7 @@
 
 #include "heavekit/runtime/design_table.h"
 #include "heavekit/runtime/discrete_filter.h"
+#include "heavekit/runtime/sample_screen.h"
 #include "heavekit/runtime/sea_state_estimator.h"
 
 namespace heavekit::runtime {
@@ -25,17 +27,26 @@ enum HeaveStatus : unsigned {
   heave_settling = 1u << 0,         // sea state still settling, or the filter within its settling time
   heave_calm_sea = 1u << 1,         // no clear heave: the last good sea state is held
   heave_out_of_table = 1u << 2,     // the sea state lies outside the tables: clamped to their edge
-  heave_sample_rejected = 1u << 3,  // this sample was NaN, infinite or saturated
+  heave_sample_rejected = 1u << 3,  // this sample was rejected: NaN, infinite, saturated, stuck or a spike
   heave_gap = 1u << 4,              // more than gap_limit_samples rejected in a row
   heave_design_refused = 1u << 5,   // the last looked-up design was invalid; the previous one is kept
+  heave_sensor_stuck = 1u << 6,     // the sensor repeats one value (stuck_limit_samples or more)
+  heave_spike = 1u << 7,            // this sample was a spike (a jump beyond the spike threshold)
+  heave_saturated = 1u << 8,        // this sample was beyond the saturation limit
+  heave_recovering = 1u << 9,       // within recovery_cycles/ωc after a run of rejected samples:
+                                    // the estimate carries the gap's velocity error, decaying
 };
 
 template <class T>
 struct AdaptiveOptions {
   T sample_rate_hz = T(100);
   T gravity_m_s2 = T(9.80665);    // nominal g, subtracted before filtering
-  T saturation_m_s2 = T(50);      // |a_z − g| beyond this is rejected
+  T saturation_m_s2 = T(50);      // |a_z − g| beyond this is rejected (set it to the sensor's range)
+  std::size_t stuck_limit_samples = 200;  // this many identical samples in a row: stuck
+  T spike_limit_m_s2 = T(3);      // a jump beyond max(this, 10 √2 σd) from the last good sample: a spike
   std::size_t gap_limit_samples = 100;
+  std::size_t recovery_min_samples = 10;  // a rejected run this long starts a recovery period
+  T recovery_cycles = T(16);              // its length, in units of 1/ωc
   FilterFamily family = FilterFamily::pole_zero;
   T sigma2 = T(1e-4);             // the IMU's σn² [(m/s²)²·s], a table axis
   T settling_cycles = T(16);      // the filter counts as settling for settling_cycles/ωc after (re)start
@@ -58,7 +69,10 @@ template <class T, std::size_t N = 2048>
 class AdaptiveHeaveFilter {
  public:
   AdaptiveHeaveFilter(const DesignTableView& table, const AdaptiveOptions<T>& options) noexcept
-      : table_(table), o_(with_sea_rate_and_noise(options)), estimator_(o_.sea) {
+      : table_(table),
+        o_(with_sea_rate_and_noise(options)),
+        screen_({o_.saturation_m_s2, o_.stuck_limit_samples, o_.spike_limit_m_s2}, o_.sigma2, o_.sample_rate_hz),
+        estimator_(o_.sea) {
     reset();
   }
 
@@ -66,7 +80,9 @@ class AdaptiveHeaveFilter {
   void reset() noexcept {
     estimator_.reset();
     filter_.reset();
+    screen_.reset();
     rejected_ = consecutive_ = 0;
+    recovery_left_ = T(0);
     samples_since_start_ = 0;
     refused_ = false;
     redesign(o_.sea.default_omega_p_rad_s, o_.sea.default_amplitude_m);
@@ -75,14 +91,23 @@ class AdaptiveHeaveFilter {
   AdaptiveOutput<T> step(T a_z) noexcept {
     T u = a_z - o_.gravity_m_s2;
     unsigned status = 0;
-    if (!std::isfinite(u) || std::fabs(u) > o_.saturation_m_s2) {
+    const SampleVerdict verdict = screen_.check(a_z, u);
+    if (verdict != SampleVerdict::ok) {
+      if (verdict == SampleVerdict::stuck) status |= heave_sensor_stuck;
+      if (verdict == SampleVerdict::spike) status |= heave_spike;
+      if (verdict == SampleVerdict::saturated) status |= heave_saturated;
       ++rejected_;
       ++consecutive_;
-      u = filter_.input_lowpass();
+      u = coasting_input();
       status |= heave_sample_rejected;
       if (consecutive_ > o_.gap_limit_samples) status |= heave_gap;
     } else {
+      if (consecutive_ >= o_.recovery_min_samples) recovery_left_ = o_.recovery_cycles / design_.omega_c_rad_s * o_.sample_rate_hz;
       consecutive_ = 0;
+    }
+    if (recovery_left_ > T(0)) {
+      recovery_left_ -= T(1);
+      status |= heave_recovering;
     }
     if (estimator_.add(u) && o_.adapt) {
       // A calm sea holds ωp but is designed for the calm threshold: the held amplitude
@@ -118,6 +143,14 @@ class AdaptiveHeaveFilter {
     return o;
   }
 
+  // The input that stands in for a rejected sample: the filter's low-pass estimate of bias
+  // plus residual gravity, plus the acceleration of the heave it is estimating, taken as
+  // harmonic at the design's ωp (a = −ωp² p̂). The estimate then keeps oscillating through
+  // a gap as the sea does, instead of flying off along its last heave rate.
+  T coasting_input() const noexcept {
+    return filter_.input_lowpass() - designed_omega_p_ * designed_omega_p_ * filter_.output().heave_m;
+  }
+
   bool moved(T omega_p, T amplitude) const noexcept {
     return std::fabs(omega_p - designed_omega_p_) > o_.redesign_tolerance * designed_omega_p_ ||
            std::fabs(amplitude - designed_amplitude_) > o_.redesign_tolerance * designed_amplitude_;
@@ -139,6 +172,7 @@ class AdaptiveHeaveFilter {
 
   DesignTableView table_;
   AdaptiveOptions<T> o_;
+  SampleScreen<T> screen_;
   SeaStateEstimator<T, N> estimator_;
   DiscreteHeaveFilter<T> filter_;
   FilterDesign<T> design_;
@@ -146,6 +180,7 @@ class AdaptiveHeaveFilter {
   unsigned lookup_status_ = lookup_ok;
   T designed_omega_p_ = T(0), designed_amplitude_ = T(0);
   T settling_samples_ = T(1e30);  // until a valid design exists
+  T recovery_left_ = T(0);        // samples
   std::size_t rejected_ = 0, consecutive_ = 0, samples_since_start_ = 0;
   bool refused_ = false;
 };
