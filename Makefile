@@ -5,7 +5,7 @@ JOBS        ?= $(shell nproc 2>/dev/null || echo 2)
 WERROR      ?= $(if $(CI),ON,OFF)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test tables test-sanitize bench notebooks clean
+.PHONY: all deps configure build test tables test-sanitize bench notebooks fuzz clean
 
 all: build
 
@@ -29,6 +29,10 @@ test-sanitize: deps
 	@cmake --build $(ASAN_DIR) -j $(JOBS)
 	@cd $(ASAN_DIR) && ctest --output-on-failure -j $(JOBS)
 
+fuzz:
+	@scripts/install-deps.sh fuzz
+	@scripts/run-fuzz.sh
+
 notebooks: build
 	@scripts/install-deps.sh notebooks
 	@scripts/run-notebooks.sh
@@ -37,4 +41,4 @@ bench: build
 	@$(BUILD_DIR)/bin/heavekit_bench
 
 clean:
-	rm -rf $(BUILD_DIR) $(ASAN_DIR)
+	rm -rf $(BUILD_DIR) $(ASAN_DIR) build-fuzz

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs the Debian packages heavekit builds with, only those missing; with the argument
-# `notebooks`, also those the notebooks run with (Debian's Jupyter, NumPy, SciPy, Matplotlib).
+# Installs the Debian packages heavekit builds with, only those missing. With the argument
+# `notebooks`: those the notebooks run with (Debian's Jupyter, NumPy, SciPy, Matplotlib);
+# with `fuzz`: clang and its libFuzzer runtime.
 # Non-interactive; uses sudo only when not root. Safe to run repeatedly.
 set -euo pipefail
 packages=(
@@ -8,9 +9,10 @@ packages=(
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev coinor-libipopt-dev
   libboost-dev libcli11-dev nlohmann-json3-dev catch2 libbenchmark-dev
 )
-if [ "${1:-}" = notebooks ]; then
-  packages=(jupyter-nbconvert python3-ipykernel python3-matplotlib python3-numpy python3-scipy)
-fi
+case "${1:-}" in
+  notebooks) packages=(jupyter-nbconvert python3-ipykernel python3-matplotlib python3-numpy python3-scipy) ;;
+  fuzz) packages+=(clang libclang-rt-14-dev) ;;
+esac
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -32,6 +32,7 @@ add_library(heavekit_design STATIC
   sim/evaluation.cpp
   sim/report.cpp
   sim/offline.cpp
+  sim/record.cpp
   io/csv.cpp
   io/parse.cpp
   io/atomic_file.cpp

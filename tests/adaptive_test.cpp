@@ -107,3 +107,23 @@ TEST_CASE("NaN, Inf, saturation and dropouts are rejected, counted, flagged, and
   CHECK(worst < 3 * 3.0);
   CHECK(std::sqrt(after / n_after) < 0.1 * 3.0);  // re-converged
 }
+
+TEST_CASE("a long rejected run never drives the estimate (found by fuzz_runtime: coasting once fed the estimate back)") {
+  runtime::AdaptiveOptions<float> o;
+  o.family = FilterFamily::lead_lag;
+  o.sample_rate_hz = 10.0f;
+  o.sigma2 = 3e-7f;
+  o.adapt = false;
+  static runtime::AdaptiveHeaveFilter<float, 256> filter(runtime::view_of<tables::Table>(), o);
+  filter = runtime::AdaptiveHeaveFilter<float, 256>(runtime::view_of<tables::Table>(), o);
+  filter.step(9.80665f + 0.514f);
+  float worst = 0.0f;
+  unsigned status = 0;
+  for (int k = 0; k < 20000; ++k) {  // 2000 s of one repeated value: a stuck sensor
+    const auto out = filter.step(9.80665f + 0.1f);
+    worst = std::max(worst, std::fabs(out.heave_m));
+    status |= out.status;
+  }
+  CHECK((status & runtime::heave_sensor_stuck));
+  CHECK(worst < 100.0f);  // it ran away to 1e7 m before
+}

@@ -104,6 +104,7 @@ TEST_CASE("bad configurations exit 2 naming the field and leave existing outputs
       {replace(c, "\"min\": 0.5, \"max\": 4.0, \"count\": 2", "\"min\": 0.5, \"max\": 0.5, \"count\": 2"), "empty"},
       {replace(c, "\"min\": 1e-6", "\"min\": -1e-6"), "axes.sigma2_m2_s3.min"},
       {replace(c, "\"min\": 0.4", "\"min\": NaN"), "not valid JSON"},
+      {replace(c, "\"min\": 0.4", "\"min\": 5555E555"), "not valid JSON"},  // beyond double: found by fuzz_sweep_config
       {replace(c, "\"count\": 2", "\"count\": 0"), "axes.amplitude_m.count"},
       {replace(c, "\"count\": 2", "\"count\": 2.5"), "must be an integer"},
       {replace(c, "\"spacing\": \"log\"}\n  }", "\"spacing\": \"cubic\"}\n  }"), "spacing"},

@@ -150,3 +150,15 @@ TEST_CASE("the per-sample conversion matches a simulated discrete white noise th
   const double expected = units::sigma2_from_per_sample_variance(sigma_d * sigma_d, fs) * 0.5;
   CHECK(rel_diff(sum2 / n, expected) < 0.02);
 }
+
+TEST_CASE("an ill-conditioned system never gets an `ok` negative variance (found by fuzz_coefficients)") {
+  // Coefficients over eleven decades: rounding swamps the Lyapunov solve, which returned
+  // −2.3e8 with status ok before the guard.
+  const TransferFunction h({222222222220.04, 80822427, 822427, 1}, {9, 12, 9, 4, 8999999999993, 9999999993, 899});
+  for (VarianceMethod m : {VarianceMethod::analytic, VarianceMethod::lyapunov}) {
+    INFO(to_string(m));
+    const VarianceResult r = noise_variance(h, 1.0, m);
+    if (r.ok()) CHECK(r.value >= 0.0);
+    else CHECK_FALSE(r.message.empty());
+  }
+}

@@ -13,6 +13,7 @@
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "sim/offline.h"
+#include "sim/record.h"
 #include "sim/report.h"
 
 namespace heavekit::cli {
@@ -32,37 +33,6 @@ std::vector<std::string> split_names(const std::string& list) {
   for (std::string n; std::getline(in, n, ',');) names.push_back(n);
   if (names.empty()) throw std::invalid_argument("--accel-col is empty");
   return names;
-}
-
-// Strictly increasing and regular within 1 % of the median step; returns the step.
-double check_time(const std::vector<double>& t, const std::string& file, const std::string& column) {
-  if (t.size() < 100) throw std::invalid_argument(file + ": " + std::to_string(t.size()) + " rows, at least 100 needed");
-  std::vector<double> steps(t.size() - 1);
-  for (std::size_t k = 1; k < t.size(); ++k) {
-    steps[k - 1] = t[k] - t[k - 1];
-    if (!(steps[k - 1] > 0.0))
-      throw std::invalid_argument(file + ": row " + std::to_string(k + 2) + ", column '" + column + "': time " +
-                                  std::to_string(t[k]) + " does not increase");
-  }
-  std::vector<double> sorted = steps;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const double dt = sorted[sorted.size() / 2];
-  for (std::size_t k = 0; k < steps.size(); ++k)
-    if (std::fabs(steps[k] - dt) > 0.01 * dt)
-      throw std::invalid_argument(file + ": row " + std::to_string(k + 3) + ", column '" + column + "': time step " +
-                                  std::to_string(steps[k]) + " s differs from the median " + std::to_string(dt) +
-                                  " s by more than 1 % (irregular sampling)");
-  return dt;
-}
-
-// σn² from the record: the first difference of a signal sampled far above its band is
-// almost all noise, var(Δa) = 2σd², σn² = σd² / fs (core/units.h).
-double sigma2_from_record(const std::vector<double>& a, double rate) {
-  double mean = 0.0, square = 0.0;
-  for (std::size_t k = 1; k < a.size(); ++k) mean += a[k] - a[k - 1];
-  mean /= static_cast<double>(a.size() - 1);
-  for (std::size_t k = 1; k < a.size(); ++k) square += std::pow(a[k] - a[k - 1] - mean, 2);
-  return square / static_cast<double>(a.size() - 2) / 2.0 / rate;
 }
 
 }  // namespace
@@ -105,7 +75,7 @@ Command add_replay_command(CLI::App& root) {
     std::vector<std::string> names = split_names(o->accel_cols);
     names.insert(names.begin(), {o->time_col, o->reference_col});
     const auto columns = io::read_csv_columns(io::read_file(o->csv), o->csv, names);
-    const double dt = check_time(columns[0], o->csv, o->time_col) * o->time_scale;
+    const double dt = sim::regular_time_step(columns[0], o->csv, o->time_col) * o->time_scale;
     const double rate = 1.0 / dt;
     const std::size_t n = columns[0].size();
     std::vector<double> accel(n, 0.0), reference(n);
@@ -134,7 +104,7 @@ Command add_replay_command(CLI::App& root) {
     reference.erase(reference.begin(), reference.begin() + static_cast<std::ptrdiff_t>(shift));
     options.sigma2_m2_s3 = o->sigma2          ? *o->sigma2
                            : o->noise_density ? units::sigma2_from_density_ug_per_sqrt_hz(*o->noise_density)
-                                              : std::max(sigma2_from_record(accel, rate), 1e-12);
+                                              : std::max(sim::sigma2_from_record(accel, rate), 1e-12);
     if (o->omega_p) options.nominal_omega_p_rad_s = *o->omega_p;
     if (o->amplitude) options.nominal_amplitude_m = *o->amplitude;
     const double duration = static_cast<double>(accel.size()) / rate;

@@ -88,7 +88,7 @@ SweepConfig parse_config(const std::string& text, const std::string& source_name
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers beyond double
     throw std::invalid_argument("config: not valid JSON: " + std::string(e.what()));
   }
   only_keys(j, "(top level)", {"axes", "cost", "constraints", "solver", "lead_lag", "output", "interpolation_samples", "comment"});

@@ -79,9 +79,13 @@ VarianceResult noise_variance(const TransferFunction& h, double sigma2, Variance
     case VarianceMethod::lyapunov: result = detail::variance_lyapunov(h); break;
     case VarianceMethod::ode: result = detail::variance_ode(h); break;
   }
-  if (result.ok() && !std::isfinite(result.value)) {
+  if (result.ok() && !(std::isfinite(result.value) && result.value >= 0.0)) {
+    // A variance is finite and non-negative; anything else is rounding overwhelming an
+    // ill-conditioned system (coefficients over many decades), not an answer.
     result.status = VarianceStatus::failed;
-    result.message = std::string(to_string(method)) + ": result is not finite";
+    result.message = std::string(to_string(method)) + ": result " + std::to_string(result.value) +
+                     " is not a finite non-negative variance: the system is too ill-conditioned for this method";
+    result.value = 0.0;
   }
   result.value *= sigma2;
   result.error_estimate *= sigma2;

@@ -6,9 +6,9 @@
 //                               └─────────────────────────► discrete filter ─► heave
 //
 // Bad samples (sample_screen.h: NaN, ±Inf, saturated, stuck, spikes) are rejected: the input is
-// replaced by the filter's own low-pass estimate (bias plus residual gravity) plus the harmonic
-// acceleration −ωp² p̂ of its heave estimate, so the estimate coasts through a gap as a wave
-// at ωp instead of integrating a held or zero acceleration; each is counted, and
+// replaced by the filter's own low-pass estimate (bias plus residual gravity) plus a fading
+// harmonic prediction at ωp (coasting_input), so the estimate coasts through a gap as a wave
+// instead of integrating a held or zero acceleration; each is counted, and
 // more than gap_limit_samples in a row raise `heave_gap` until good samples return. A new
 // sea-state estimate re-designs the filter through the tables; a design that yields invalid
 // coefficients is refused and the previous one kept. No heap, no exceptions.
@@ -47,6 +47,7 @@ struct AdaptiveOptions {
   std::size_t gap_limit_samples = 100;
   std::size_t recovery_min_samples = 10;  // a rejected run this long starts a recovery period
   T recovery_cycles = T(16);              // its length, in units of 1/ωc
+  T coast_fade_periods = T(2);            // a gap's predicted wave fades over this many periods
   FilterFamily family = FilterFamily::pole_zero;
   T sigma2 = T(1e-4);             // the IMU's σn² [(m/s²)²·s], a table axis
   T settling_cycles = T(16);      // the filter counts as settling for settling_cycles/ωc after (re)start
@@ -144,11 +145,22 @@ class AdaptiveHeaveFilter {
   }
 
   // The input that stands in for a rejected sample: the filter's low-pass estimate of bias
-  // plus residual gravity, plus the acceleration of the heave it is estimating, taken as
-  // harmonic at the design's ωp (a = −ωp² p̂). The estimate then keeps oscillating through
-  // a gap as the sea does, instead of flying off along its last heave rate.
-  T coasting_input() const noexcept {
-    return filter_.input_lowpass() - designed_omega_p_ * designed_omega_p_ * filter_.output().heave_m;
+  // plus residual gravity, plus the acceleration of a free harmonic oscillation at the
+  // design's ωp started from the heave and rate at the gap's start,
+  //     a(τ) = −ωp² (p̂₀ cos ωp τ + (v̂₀/ωp) sin ωp τ) · exp(−τ / (coast_fade_periods · 2π/ωp)).
+  // The estimate keeps oscillating through a short gap as the sea does, instead of flying
+  // off along its last rate. Open loop (it never feeds the estimate back), and fading, so
+  // a long gap cannot drive the filter: bounded by construction.
+  T coasting_input() noexcept {
+    const T w = designed_omega_p_;
+    if (consecutive_ == 1) {
+      coast_heave_ = filter_.output().heave_m;
+      coast_rate_ = filter_.output().heave_rate_m_s;
+    }
+    const T tau = T(consecutive_ - 1) / o_.sample_rate_hz;
+    const T fade = std::exp(-tau * w / (T(2) * T(M_PI) * o_.coast_fade_periods));
+    const T a = -w * w * (coast_heave_ * std::cos(w * tau) + coast_rate_ / w * std::sin(w * tau)) * fade;
+    return filter_.input_lowpass() + (std::isfinite(a) ? a : T(0));
   }
 
   bool moved(T omega_p, T amplitude) const noexcept {
@@ -181,6 +193,7 @@ class AdaptiveHeaveFilter {
   T designed_omega_p_ = T(0), designed_amplitude_ = T(0);
   T settling_samples_ = T(1e30);  // until a valid design exists
   T recovery_left_ = T(0);        // samples
+  T coast_heave_ = T(0), coast_rate_ = T(0);  // at the start of the current gap
   std::size_t rejected_ = 0, consecutive_ = 0, samples_since_start_ = 0;
   bool refused_ = false;
 };
