@@ -194,6 +194,77 @@ TEST_CASE("interpolated designs from the committed tables are stable in every ce
   CHECK(checked > 300);
 }
 
+namespace {
+TransferFunction continuous(const FilterDesign<double>& d) {
+  switch (d.family) {
+    case FilterFamily::standard: return transfer_function(StandardFilter{d.omega_c_rad_s});
+    case FilterFamily::lead_lag: return transfer_function(LeadLagFilter{d.omega_c_rad_s, d.v, d.w_rad_s});
+    case FilterFamily::zero_displacement: return transfer_function(ZeroDisplacementFilter{d.omega_c_rad_s, d.a_rad_s});
+    case FilterFamily::pole_zero: break;
+  }
+  return transfer_function(PoleZeroFilter{d.omega_c_rad_s, d.gain, d.zero_rad_s, d.pole_rad_s});
+}
+}  // namespace
+
+TEST_CASE("interpolated designs are stable everywhere: 100 000 random sea states, the box's faces, and outside it") {
+  const runtime::DesignTableView view = runtime::view_of<heavekit::tables::Table>();
+  const auto& ax = view.grid.axes;
+  std::mt19937_64 rng(2026);
+  auto log_uniform = [&](double lo, double hi) { return std::exp(std::uniform_real_distribution<double>(std::log(lo), std::log(hi))(rng)); };
+  auto edge = [&](std::size_t a, double u) { return u < 0.5 ? ax[a].values[0] : ax[a].values[ax[a].count - 1]; };
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::size_t checked = 0, outside = 0, continuous_checked = 0, decay_checked = 0;
+  const FilterFamily families[] = {FilterFamily::standard, FilterFamily::lead_lag, FilterFamily::zero_displacement,
+                                   FilterFamily::pole_zero};
+  for (int n = 0; n < 100000; ++n) {
+    // 60 %: inside the box; 20 %: on a face (one axis at its edge); 20 %: up to 10× outside.
+    const double r = unit(rng);
+    double x[3];
+    for (std::size_t a = 0; a < 3; ++a) {
+      const double lo = ax[a].values[0], hi = ax[a].values[ax[a].count - 1];
+      x[a] = r < 0.8 ? log_uniform(lo, hi) : log_uniform(lo / 10.0, hi * 10.0);
+    }
+    if (r >= 0.6 && r < 0.8) {
+      const std::size_t a = std::size_t(unit(rng) * 3.0) % 3;
+      x[a] = edge(a, unit(rng));
+    }
+    const FilterFamily f = families[n % 4];
+    const auto looked_up = runtime::lookup_design(view, f, x[0], x[1], x[2]);
+    outside += looked_up.status != runtime::lookup_ok;
+    const auto& d = looked_up.design;
+    INFO("ωp " << x[0] << " Ap " << x[1] << " σn² " << x[2] << " family " << int(f));
+    REQUIRE(std::isfinite(d.omega_c_rad_s));
+    REQUIRE(d.omega_c_rad_s > 0.0);
+    REQUIRE(d.zeta > 0.0);
+    if (f == FilterFamily::pole_zero) REQUIRE(d.pole_rad_s < 0.0);
+    if (f == FilterFamily::lead_lag) REQUIRE(-d.v * d.w_rad_s < 0.0);  // the added pole −vw
+    const auto c = runtime::make_coefficients(d, 0.01, x[0]);
+    REQUIRE(c.valid);
+    ++checked;
+    if (n % 100 == 0) {  // the continuous transfer function's poles, on the design side
+      CHECK(continuous(d).stability() == Stability::stable);
+      ++continuous_checked;
+    }
+    if (n % 1000 == 0) {  // the discrete filter's impulse response decays
+      runtime::DiscreteHeaveFilter<double> filter;
+      filter.step(c, 0.0);
+      filter.step(c, 1.0);
+      double peak = 0.0, last = 0.0;
+      const auto samples = std::size_t(40.0 / (d.omega_c_rad_s * 0.01));
+      for (std::size_t k = 0; k < samples; ++k) {
+        last = std::fabs(filter.step(c, 0.0).heave_m);
+        peak = std::max(peak, last);
+      }
+      CHECK(last < 1e-6 * peak);
+      ++decay_checked;
+    }
+  }
+  CHECK(checked == 100000);
+  CHECK(outside > 10000);
+  WARN("designs checked: " << checked << " (" << outside << " outside the box, clamped); continuous poles: "
+                           << continuous_checked << "; discrete impulse responses: " << decay_checked);
+}
+
 TEST_CASE("lookups outside the table clamp to its edges and say so") {
   const runtime::DesignTableView view = runtime::view_of<heavekit::tables::Table>();
   const auto inside = runtime::lookup_design(view, FilterFamily::pole_zero, 0.63, 3.0, 1e-4);

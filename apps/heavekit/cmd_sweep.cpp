@@ -62,8 +62,7 @@ void write_tables(const sweep::SweepConfig& config, const sweep::SweepResult& re
   const double interp_s = std::chrono::duration<double>(Clock::now() - t0).count();
   const std::string json = codegen::table_json(config, result, q);
   const std::string header = codegen::table_header(config, result);
-  io::write_file_atomically(dir + "/" + config.output.json, json);
-  io::write_file_atomically(dir + "/" + config.output.header, header);
+  io::write_files_atomically({{dir + "/" + config.output.json, json}, {dir + "/" + config.output.header, header}});
 
   const sweep::SweepSummary s = sweep::summarize(result);
   std::ostringstream out;

@@ -1,5 +1,8 @@
 // heavekit: one program, one subcommand per cmd_*.cpp. Exit status: 0 success, 2 bad
 // usage or bad input, 1 internal failure.
+#include <unistd.h>
+
+#include <csignal>
 #include <iostream>
 #include <stdexcept>
 #include <vector>
@@ -17,8 +20,22 @@ void emit(const std::string& content, const std::string& path) {
 }
 }  // namespace heavekit::cli
 
+namespace {
+// SIGINT/SIGTERM: say so, remove a temporary file being written, and exit 128 + signal;
+// outputs are only ever replaced by a rename, so every existing one stays as it was.
+extern "C" void on_interrupt(int signal_number) {
+  heavekit::io::remove_pending_temporary();
+  const char message[] = "heavekit: interrupted; no output was replaced\n";
+  [[maybe_unused]] const auto written = ::write(STDERR_FILENO, message, sizeof message - 1);
+  ::_exit(128 + signal_number);
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace heavekit::cli;
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+  std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit (ulimit -f) fails the write with EFBIG instead
   CLI::App root{"heavekit: design, verify and ship adaptive heave filters (Richter et al., IFAC 2014)"};
   root.set_version_flag("--version", std::string("heavekit ") + HEAVEKIT_VERSION);
   root.require_subcommand(1);
@@ -45,6 +62,9 @@ int main(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       std::cerr << "heavekit " << c.app->get_name() << ": error: " << e.what() << "\n";
       return 2;
+    } catch (const heavekit::io::OutputError& e) {  // disk full, file-size limit, unwritable folder
+      std::cerr << "heavekit " << c.app->get_name() << ": error: " << e.what() << "\n";
+      return 1;
     } catch (const std::exception& e) {
       std::cerr << "heavekit " << c.app->get_name() << ": internal error: " << e.what() << "\n";
       return 1;

@@ -103,6 +103,7 @@ class AdaptiveHeaveFilter {
       status |= heave_sample_rejected;
       if (consecutive_ > o_.gap_limit_samples) status |= heave_gap;
     } else {
+      last_good_u_ = u;
       if (consecutive_ >= o_.recovery_min_samples) recovery_left_ = o_.recovery_cycles / design_.omega_c_rad_s * o_.sample_rate_hz;
       consecutive_ = 0;
     }
@@ -156,10 +157,16 @@ class AdaptiveHeaveFilter {
     if (consecutive_ == 1) {
       coast_heave_ = filter_.output().heave_m;
       coast_rate_ = filter_.output().heave_rate_m_s;
+      // The last measured acceleration is not quite the harmonic one: start from it and let
+      // the difference fade within about a radian of the wave, shaped (1 − ωτ)e^{−ωτ} so
+      // that it integrates to zero: no net velocity, so no drift over a long gap.
+      coast_offset_ = (last_good_u_ - filter_.input_lowpass()) + w * w * coast_heave_;
     }
     const T tau = T(consecutive_ - 1) / o_.sample_rate_hz;
     const T fade = std::exp(-tau * w / (T(2) * T(M_PI) * o_.coast_fade_periods));
-    const T a = -w * w * (coast_heave_ * std::cos(w * tau) + coast_rate_ / w * std::sin(w * tau)) * fade;
+    const T a = (-w * w * (coast_heave_ * std::cos(w * tau) + coast_rate_ / w * std::sin(w * tau)) +
+                 coast_offset_ * (T(1) - tau * w) * std::exp(-tau * w)) *
+                fade;
     return filter_.input_lowpass() + (std::isfinite(a) ? a : T(0));
   }
 
@@ -193,7 +200,8 @@ class AdaptiveHeaveFilter {
   T designed_omega_p_ = T(0), designed_amplitude_ = T(0);
   T settling_samples_ = T(1e30);  // until a valid design exists
   T recovery_left_ = T(0);        // samples
-  T coast_heave_ = T(0), coast_rate_ = T(0);  // at the start of the current gap
+  T coast_heave_ = T(0), coast_rate_ = T(0), coast_offset_ = T(0);  // at the start of the current gap
+  T last_good_u_ = T(0);
   std::size_t rejected_ = 0, consecutive_ = 0, samples_since_start_ = 0;
   bool refused_ = false;
 };
