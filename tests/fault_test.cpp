@@ -159,6 +159,17 @@ TEST_CASE("24 hours of faults: never NaN, never unbounded, each fault flagged, e
                 << " m, re-converged " << recovered << " s after the end (flagged for " << flagged << " s), status bits seen " << seen);
     CHECK(recovered < 900.0);
   }
+  // The same faulted record in float: finite throughout, and within a centimetre of double.
+  const Run<float> f = run<float>(a);
+  bool float_finite = true;
+  double float_gap = 0.0;
+  for (std::size_t k = 0; k < f.heave.size(); ++k) {
+    float_finite = float_finite && std::isfinite(f.heave[k]);
+    float_gap = std::max(float_gap, std::fabs(f.heave[k] - d.heave[k]));
+  }
+  WARN("float on the faulted record: largest difference from double " << 1000 * float_gap << " mm");
+  CHECK(float_finite);
+  CHECK(float_gap < 0.01);
   // The calm-to-storm jump: the sea-state estimate reaches the storm's ωp.
   const auto storm = sim::heave_truth(s.changes[1].to, s.vessel, s.band_low_rad_s(), s.band_high_rad_s());
   double reached = -1.0;
