@@ -3,8 +3,9 @@
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
+#include <cctype>
 #include <set>
+#include <vector>
 
 #include "test_support.h"
 
@@ -16,6 +17,28 @@ std::string slurp(const std::string& path) {
   std::ifstream in(path);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
+
+// Every "--name" (lowercase letters, digits and dashes) in a help text.
+std::set<std::string> long_options(const std::string& text) {
+  std::set<std::string> out;
+  for (std::size_t at = text.find("--"); at != std::string::npos; at = text.find("--", at + 2)) {
+    std::size_t end = at + 2;
+    while (end < text.size() && (std::islower(static_cast<unsigned char>(text[end])) || std::isdigit(static_cast<unsigned char>(text[end])) || text[end] == '-')) ++end;
+    if (end > at + 2 && (at == 0 || text[at - 1] != '-')) out.insert(text.substr(at, end - at));
+  }
+  return out;
+}
+
+// The targets of every Markdown image link "](notebooks/figures/....png)".
+std::vector<std::string> figure_links(const std::string& text) {
+  std::vector<std::string> out;
+  const std::string open = "](notebooks/figures/";
+  for (std::size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
+    const std::size_t end = text.find(')', at);
+    if (end != std::string::npos) out.push_back(text.substr(at + 2, end - at - 2));
+  }
+  return out;
+}
 }  // namespace
 
 TEST_CASE("every long option of every subcommand's --help is in the README") {
@@ -24,10 +47,7 @@ TEST_CASE("every long option of every subcommand's --help is in the README") {
   for (const char* sub : {"variance", "response", "verify", "optimize", "sweep", "merge", "lookup", "simulate", "replay"}) {
     const auto help = run_cli(std::string(sub) + " --help");
     REQUIRE(help.exit_code == 0);
-    const std::regex option("--[a-z0-9][a-z0-9-]*");
-    std::set<std::string> options;
-    for (auto it = std::sregex_iterator(help.out.begin(), help.out.end(), option); it != std::sregex_iterator(); ++it)
-      options.insert(it->str());
+    const std::set<std::string> options = long_options(help.out);
     CHECK(options.size() > 1);
     for (const auto& o : options) {
       if (o == "--help") continue;
@@ -40,13 +60,12 @@ TEST_CASE("every long option of every subcommand's --help is in the README") {
 
 TEST_CASE("the figures the README shows exist, and notebooks are committed without outputs") {
   const std::string readme = slurp(source + "/README.md");
-  const std::regex image("\\]\\((notebooks/figures/[a-z0-9_]+\\.png)\\)");
-  int images = 0;
-  for (auto it = std::sregex_iterator(readme.begin(), readme.end(), image); it != std::sregex_iterator(); ++it, ++images) {
-    INFO(it->str(1));
-    CHECK(std::ifstream(source + "/" + it->str(1)).good());
+  const auto images = figure_links(readme);
+  for (const auto& image : images) {
+    INFO(image);
+    CHECK(std::ifstream(source + "/" + image).good());
   }
-  CHECK(images >= 4);
+  CHECK(images.size() >= 4);
   for (const char* name : {"bode", "verification", "tables", "simulation"}) {
     INFO(name);
     const auto notebook = nlohmann::json::parse(slurp(source + "/notebooks/" + name + ".ipynb"));
