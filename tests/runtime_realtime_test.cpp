@@ -2,7 +2,9 @@
 // -fno-rtti (tests/CMakeLists.txt): it includes the runtime headers and the generated
 // tables, replaces the global allocation functions with counting ones, and requires zero
 // heap allocations in coefficient computation, table interpolation, the sea-state
-// estimator (FFTs included), the adaptive filter (with rejected samples) and every per-sample step (Drake's LimitMalloc idea). No test framework: frameworks allocate.
+// estimator (FFTs included), the adaptive filter (with rejected, stuck and spiking samples,
+// gaps and coasting) and every per-sample step (Drake's LimitMalloc idea). No test
+// framework: frameworks allocate.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -54,7 +56,11 @@ bool run_one(const char* name) {
     }
     const T u = T(-2.0 * 0.4 * std::sin(0.63 * k * 0.01));
     estimator.add(u);
-    const T a_z = (k % 5000 == 17) ? T(NAN) : u + T(9.80665);  // a bad sample now and then
+    // Every path of the sample screen and of coasting: a bad sample now and then, a 3 s
+    // gap, a stuck sensor for 2.5 s, a spike.
+    T a_z = (k % 5000 == 17 || (k >= 50000 && k < 50300)) ? T(NAN) : u + T(9.80665);
+    if (k >= 80000 && k < 80250) a_z = T(9.9);
+    if (k == 120000) a_z += T(20);
     const auto adapted = adaptive.step(a_z);
     finite = finite && std::isfinite(adapted.heave_m);
     const auto out = filter.step(c, u);
