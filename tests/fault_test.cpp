@@ -34,7 +34,7 @@ const Fault faults[] = {
     {"dropout, 60 s", 28800, 28860, runtime::heave_sample_rejected | runtime::heave_gap},
     {"sample-time jitter ±2 ms, 1 h", 32400, 36000, 0},
     {"calm sea jumps to Hs 8 m", 57600, 57610, 0},
-    {"bias jump +0.1 m/s²", 72000, 72001, 0},
+    {"bias jump +0.1 m/s²", 72000, 72060, runtime::heave_drift},
 };
 
 sim::Scenario long_record() {
@@ -155,6 +155,10 @@ TEST_CASE("24 hours of faults: never NaN, never unbounded, each fault flagged, e
     for (std::size_t k = std::size_t(f.end_s * kRate); k < std::size_t(horizon * kRate); ++k)
       if (d.status[k] & (runtime::heave_recovering | runtime::heave_settling)) flagged = double(k) / kRate - f.end_s;
     if (f.expected_status & runtime::heave_sample_rejected) CHECK(recovered <= flagged + 60.0);
+    double first_drift = -1.0;
+    for (std::size_t k = std::size_t(f.start_s * kRate); k < std::size_t(horizon * kRate) && first_drift < 0.0; ++k)
+      if (d.status[k] & runtime::heave_drift) first_drift = double(k) / kRate - f.start_s;
+    WARN(f.name << ": drift flagged " << first_drift << " s after the start");
     WARN(f.name << ": baseline RMS " << baseline << " m, worst during " << during << " m, worst in the 600 s after " << after
                 << " m, re-converged " << recovered << " s after the end (flagged for " << flagged << " s), status bits seen " << seen);
     CHECK(recovered < 900.0);

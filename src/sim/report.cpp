@@ -17,7 +17,8 @@ nlohmann::json status_names(unsigned bits) {
       {runtime::heave_out_of_table, "out_of_table"},  {runtime::heave_sample_rejected, "sample_rejected"},
       {runtime::heave_gap, "gap"},                    {runtime::heave_design_refused, "design_refused"},
       {runtime::heave_sensor_stuck, "sensor_stuck"},  {runtime::heave_spike, "spike"},
-      {runtime::heave_saturated, "saturated"},        {runtime::heave_recovering, "recovering"}};
+      {runtime::heave_saturated, "saturated"},        {runtime::heave_recovering, "recovering"},
+      {runtime::heave_drift, "drift"}};
   for (const auto& [bit, name] : names)
     if (bits & bit) j.push_back(name);
   return j;

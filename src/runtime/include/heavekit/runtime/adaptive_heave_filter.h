@@ -35,6 +35,8 @@ enum HeaveStatus : unsigned {
   heave_saturated = 1u << 8,        // this sample was beyond the saturation limit
   heave_recovering = 1u << 9,       // within recovery_cycles/ωc after a run of rejected samples:
                                     // the estimate carries the gap's velocity error, decaying
+  heave_drift = 1u << 10,           // the estimate carries a slow excursion no sea has (below):
+                                    // a bias step, or what a gap or a start left behind
 };
 
 template <class T>
@@ -48,6 +50,11 @@ struct AdaptiveOptions {
   std::size_t recovery_min_samples = 10;  // a rejected run this long starts a recovery period
   T recovery_cycles = T(16);              // its length, in units of 1/ωc
   T coast_fade_periods = T(2);            // a gap's predicted wave fades over this many periods
+  // The drift monitor: the heave estimate low-passed twice at ωc/2, where a sea has no
+  // content (ωc ≪ ωp) but the filter's answer to a bias step or a velocity error lives.
+  // Beyond max(drift_limit_m, drift_limit_fraction · Ap) it raises heave_drift.
+  T drift_limit_m = T(0.1);
+  T drift_limit_fraction = T(0.05);
   FilterFamily family = FilterFamily::pole_zero;
   T sigma2 = T(1e-4);             // the IMU's σn² [(m/s²)²·s], a table axis
   T settling_cycles = T(16);      // the filter counts as settling for settling_cycles/ωc after (re)start
@@ -82,6 +89,7 @@ class AdaptiveHeaveFilter {
     estimator_.reset();
     filter_.reset();
     screen_.reset();
+    drift_[0] = drift_[1] = {};
     rejected_ = consecutive_ = 0;
     recovery_left_ = T(0);
     samples_since_start_ = 0;
@@ -121,9 +129,14 @@ class AdaptiveHeaveFilter {
     HeaveOutput<T> out = filter_.step(coefficients_, u);
     if (!std::isfinite(out.heave_m) || !std::isfinite(out.heave_rate_m_s)) {  // last-resort guard
       filter_.reset();
+      drift_[0] = drift_[1] = {};
       samples_since_start_ = 0;
       out = {T(0), T(0)};
     }
+    const T alpha = T(0.5) * design_.omega_c_rad_s / o_.sample_rate_hz;
+    drift_[0].add(alpha * (out.heave_m - drift_[0].value));
+    drift_[1].add(alpha * (drift_[0].value - drift_[1].value));
+    if (std::fabs(drift_[1].value) > std::fmax(o_.drift_limit_m, o_.drift_limit_fraction * designed_amplitude_)) status |= heave_drift;
     ++samples_since_start_;
     const unsigned sea = estimator_.status();
     if ((sea & sea_state_settling) || T(samples_since_start_) < settling_samples_) status |= heave_settling;
@@ -202,6 +215,7 @@ class AdaptiveHeaveFilter {
   T recovery_left_ = T(0);        // samples
   T coast_heave_ = T(0), coast_rate_ = T(0), coast_offset_ = T(0);  // at the start of the current gap
   T last_good_u_ = T(0);
+  CompensatedState<T> drift_[2];  // the heave estimate, low-passed twice at ωc/2
   std::size_t rejected_ = 0, consecutive_ = 0, samples_since_start_ = 0;
   bool refused_ = false;
 };
