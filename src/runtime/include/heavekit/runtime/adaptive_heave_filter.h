@@ -133,10 +133,9 @@ class AdaptiveHeaveFilter {
       samples_since_start_ = 0;
       out = {T(0), T(0)};
     }
-    const T alpha = T(0.5) * design_.omega_c_rad_s / o_.sample_rate_hz;
-    drift_[0].add(alpha * (out.heave_m - drift_[0].value));
-    drift_[1].add(alpha * (drift_[0].value - drift_[1].value));
-    if (std::fabs(drift_[1].value) > std::fmax(o_.drift_limit_m, o_.drift_limit_fraction * designed_amplitude_)) status |= heave_drift;
+    drift_[0].add(drift_alpha_ * (out.heave_m - drift_[0].value));
+    drift_[1].add(drift_alpha_ * (drift_[0].value - drift_[1].value));
+    if (std::fabs(drift_[1].value) > drift_limit_) status |= heave_drift;
     ++samples_since_start_;
     const unsigned sea = estimator_.status();
     if ((sea & sea_state_settling) || T(samples_since_start_) < settling_samples_) status |= heave_settling;
@@ -198,6 +197,8 @@ class AdaptiveHeaveFilter {
     coefficients_ = c;
     designed_omega_p_ = omega_p;
     designed_amplitude_ = amplitude;
+    drift_alpha_ = T(0.5) * design_.omega_c_rad_s / o_.sample_rate_hz;
+    drift_limit_ = std::fmax(o_.drift_limit_m, o_.drift_limit_fraction * amplitude);
     settling_samples_ = o_.settling_cycles / design_.omega_c_rad_s * o_.sample_rate_hz;
     lookup_status_ = looked_up.status;
   }
@@ -216,6 +217,7 @@ class AdaptiveHeaveFilter {
   T coast_heave_ = T(0), coast_rate_ = T(0), coast_offset_ = T(0);  // at the start of the current gap
   T last_good_u_ = T(0);
   CompensatedState<T> drift_[2];  // the heave estimate, low-passed twice at ωc/2
+  T drift_alpha_ = T(0), drift_limit_ = T(1e30);  // set with each design
   std::size_t rejected_ = 0, consecutive_ = 0, samples_since_start_ = 0;
   bool refused_ = false;
 };
