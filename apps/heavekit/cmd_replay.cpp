@@ -5,7 +5,6 @@
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <sstream>
 
 #include "commands.h"
 #include "core/units.h"
@@ -26,14 +25,6 @@ struct ReplayOptions {
   std::optional<double> sigma2, noise_density, omega_p, amplitude;
   EvaluationCli evaluation;
 };
-
-std::vector<std::string> split_names(const std::string& list) {
-  std::vector<std::string> names;
-  std::stringstream in(list);
-  for (std::string n; std::getline(in, n, ',');) names.push_back(n);
-  if (names.empty()) throw std::invalid_argument("--accel-col is empty");
-  return names;
-}
 
 }  // namespace
 
@@ -72,7 +63,8 @@ Command add_replay_command(CLI::App& root) {
     sim::RunOptions options = o->evaluation.run_options();
     if (options.adaptive == false && !(o->omega_p && o->amplitude))
       throw std::invalid_argument("--fixed needs --omega-p and --amplitude (the sea state to design for)");
-    std::vector<std::string> names = split_names(o->accel_cols);
+    const std::vector<std::string> accel_columns = split_comma_list(o->accel_cols, "--accel-col");
+    std::vector<std::string> names = accel_columns;
     names.insert(names.begin(), {o->time_col, o->reference_col});
     const auto columns = io::read_csv_columns(io::read_file(o->csv), o->csv, names);
     const double dt = sim::regular_time_step(columns[0], o->csv, o->time_col) * o->time_scale;
@@ -118,7 +110,7 @@ Command add_replay_command(CLI::App& root) {
     const std::vector<double> yardstick = sim::zero_phase_heave(motion, rate, 0.5 * peak, 2.0 * peak);
     nlohmann::json report = evaluate(o->evaluation, options, accel, reference, rate, true, yardstick);
     report["record"] = {{"file", o->csv},
-                        {"accel_columns", split_names(o->accel_cols)},
+                        {"accel_columns", accel_columns},
                         {"reference_column", o->reference_col},
                         {"gravity", gravity},
                         {"time_scale", o->time_scale},

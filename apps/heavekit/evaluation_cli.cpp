@@ -46,17 +46,23 @@ void EvaluationCli::add_to(CLI::App& app, const std::string& series_flag) {
       ->capture_default_str();
 }
 
+std::vector<std::string> split_comma_list(const std::string& text, const std::string& option) {
+  std::vector<std::string> items;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) items.push_back(item);
+  if (items.empty()) throw std::invalid_argument(option + " is empty");
+  return items;
+}
+
 sim::RunOptions EvaluationCli::run_options() const {
   sim::RunOptions o;
   o.families.clear();
-  std::stringstream list(filters);
-  for (std::string name; std::getline(list, name, ',');) {
+  for (const std::string& name : split_comma_list(filters, "--filters")) {
     const Family f = family_from_cli_name(name);
     for (Family g : o.families)
       if (g == f) throw std::invalid_argument("--filters names '" + name + "' twice");
     o.families.push_back(f);
   }
-  if (o.families.empty()) throw std::invalid_argument("--filters is empty");
   o.adaptive = !fixed;
   o.estimator_window = estimator_window;
   o.settling_cycles = settling_cycles;

@@ -34,6 +34,9 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
                         const std::vector<double>& reference_m, double sample_rate_hz, bool remove_reference_mean,
                         const std::vector<double>& yardstick_m = {});
 
+// "a,b,c" -> {"a", "b", "c"}; throws std::invalid_argument naming `option` when empty.
+std::vector<std::string> split_comma_list(const std::string& text, const std::string& option);
+
 // A CLI11 check: a finite number within [lo, hi].
 CLI::Validator finite_in(double lo, double hi);
 
