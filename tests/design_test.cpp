@@ -84,7 +84,8 @@ TEST_CASE("the table's design is within 1e-6 of the best of many independent sta
                         options.constraints.zero_ratio_max, -options.constraints.pole_ratio_min};
   for (int sample = 0; sample < 8; ++sample) {
     const auto& point = tables["points"][pick(rng)];
-    const SeaState sea{point["sea_state"]["omega_p_rad_s"], point["sea_state"]["amplitude_m"], point["sea_state"]["sigma2"]};
+    const SeaState sea{point["sea_state"]["omega_p_rad_s"], point["sea_state"]["amplitude_m"], point["sea_state"]["sigma2"],
+                       point["sea_state"]["drift_m2_s5"]};
     const double J_table = point["families"]["pole_zero"]["J"];
     double best = INFINITY;
     for (int start = 0; start < 40; ++start) {

@@ -38,7 +38,7 @@ TEST_CASE("multilinear interpolation of the committed tables costs under 1 % of 
                            runtime::interpolate(grid, ht::pole_zero_pole_rad_s.data(), pos), ht::zeta};
     const TransferFunction h = transfer_function(f);
     CHECK(h.stability() == Stability::stable);
-    const design::SeaState sea{x[0], x[1], x[2]};
+    const design::SeaState sea{x[0], x[1], x[2], ht::drift_m2_s5};
     design::SolveReport report;
     const design::PoleZeroVariables warm{std::log(wc / x[0]), f.gain, f.zero_rad_s / wc, f.pole_rad_s / wc};
     const double direct = design::pole_zero_design(sea, options, &warm, report).J;

@@ -11,6 +11,9 @@ void DesignCli::add_sea_state(CLI::App& app) {
 }
 
 void DesignCli::add_design(CLI::App& app) {
+  app.add_option("--bias-walk", options.sensor.bias_random_walk_m2_s5, "bias random walk intensity qb [(m/s²)²/s] (default 0)");
+  app.add_option("--bias-step", options.sensor.bias_step_m_s2, "turn-on bias Δb to design for [m/s²] (needs --bias-window)");
+  app.add_option("--bias-window", options.sensor.bias_step_window_s, "window T over which the bias step's error is averaged [s]");
   app.add_option("--weights", weights, "Q1,Q2,Q3 of (31)")->delimiter(',')->expected(3)->capture_default_str();
   app.add_option("--ratios", ratios, "ω2/ωp,ω3/ωp of (31)")->delimiter(',')->expected(2)->capture_default_str();
   app.add_option("--error-power", options.cost.error_power, "2: squared errors (default), 1: as printed in (31)")
@@ -29,6 +32,7 @@ void DesignCli::finalize() {
   options.cost.weights = {weights[0], weights[1], weights[2]};
   options.cost.frequency_ratios = {ratios[0], ratios[1]};
   if (const std::string m = options.validate(); !m.empty()) throw std::invalid_argument(m);
+  sea.drift_m2_s5 = options.sensor.intensity_m2_s5();
 }
 
 }  // namespace heavekit::cli

@@ -26,6 +26,7 @@ nlohmann::json to_json(const design::Design& d) {
   j["J"] = number(d.J);
   j["errors"] = {{"at_omega_p", number(d.errors[0])}, {"at_omega_2", number(d.errors[1])}, {"at_omega_3", number(d.errors[2])}};
   j["noise_std_m"] = number(d.noise_std_m);
+  j["drift_std_m"] = number(d.drift_std_m);
   j["variance_check_rel_diff"] = number(d.variance_check_rel_diff);
   j["settling_time_s"] = number(d.settling_time_s);
   j["stable"] = d.stable;
@@ -36,7 +37,8 @@ nlohmann::json to_json(const design::Design& d) {
 
 nlohmann::json to_json(const design::PointDesign& p) {
   nlohmann::json j;
-  j["sea_state"] = {{"omega_p_rad_s", p.sea.omega_p_rad_s}, {"amplitude_m", p.sea.amplitude_m}, {"sigma2", p.sea.sigma2}};
+  j["sea_state"] = {{"omega_p_rad_s", p.sea.omega_p_rad_s}, {"amplitude_m", p.sea.amplitude_m}, {"sigma2", p.sea.sigma2},
+                    {"drift_m2_s5", p.sea.drift_m2_s5}};
   for (const design::Design* d : {&p.standard, &p.lead_lag, &p.zero_displacement, &p.pole_zero})
     j["families"][json_name(d->family)] = to_json(*d);
   j["families"]["lead_lag"]["R"] = p.lead_lag_R;

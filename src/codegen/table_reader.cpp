@@ -28,6 +28,7 @@ LoadedTables load_tables(const std::string& text, const std::string& name) {
       t.log_spacing[k] = j.at("axes").at("spacing").at(k) == "log";
     }
     t.zeta = j.at("zeta").get<double>();
+    t.drift_m2_s5 = j.at("sensor").at("drift_m2_s5").get<double>();
     const std::pair<const char*, const char*> fields[10] = {
         {"standard", "omega_c_rad_s"}, {"lead_lag", "omega_c_rad_s"},  {"lead_lag", "v"},
         {"lead_lag", "w"},             {"zero_displacement", "omega_c_rad_s"}, {"zero_displacement", "a"},

@@ -13,6 +13,7 @@ struct LoadedTables {
   std::vector<double> axes[3];
   bool log_spacing[3] = {true, true, true};
   double zeta = 0.70710678118654752;
+  double drift_m2_s5 = 0.0;  // q = qb + Δb²/T the designs assume (laws/drift.h)
   std::vector<double> columns[10];  // in DesignTableView's order
   runtime::DesignTableView view() const;
 };

@@ -68,16 +68,23 @@ std::string table_header(const sweep::SweepConfig& c, const sweep::SweepResult& 
   out << "inline constexpr bool omega_p_log_spacing = " << (c.omega_p.log_spacing ? "true" : "false") << ";\n";
   out << "inline constexpr bool amplitude_log_spacing = " << (c.amplitude.log_spacing ? "true" : "false") << ";\n";
   out << "inline constexpr bool sigma2_log_spacing = " << (c.sigma2.log_spacing ? "true" : "false") << ";\n";
-  out << "inline constexpr double zeta = " << exact(c.design.zeta) << ";\n\n";
+  out << "inline constexpr double zeta = " << exact(c.design.zeta) << ";\n";
+  const design::SensorDrift& sensor = c.design.sensor;
+  out << "// The IMU's slow errors the designs assume (laws/drift.h): bias random walk qb [(m/s²)²/s],\n"
+         "// turn-on bias Δb [m/s²] averaged over T [s], and the drift intensity q = qb + Δb²/T.\n";
+  out << "inline constexpr double bias_random_walk_m2_s5 = " << exact(sensor.bias_random_walk_m2_s5) << ";\n";
+  out << "inline constexpr double bias_step_m_s2 = " << exact(sensor.bias_step_m_s2) << ";\n";
+  out << "inline constexpr double bias_step_window_s = " << exact(sensor.bias_step_window_s) << ";\n";
+  out << "inline constexpr double drift_m2_s5 = " << exact(sensor.intensity_m2_s5()) << ";\n\n";
   array(out, "omega_p_rad_s", c.omega_p.values(), "dominant heave frequency ωp [rad/s]");
   array(out, "amplitude_m", c.amplitude.values(), "heave amplitude Ap [m]");
   array(out, "sigma2_m2_s3", c.sigma2.values(), "accelerometer noise density σn² [(m/s²)²·s]");
   auto col = [&](auto member) { return column(r, member); };
-  array(out, "standard_omega_c_rad_s", col([](const design::PointDesign& p) { return p.standard.omega_c_rad_s; }), "standard H, cutoff by (12)");
-  array(out, "lead_lag_omega_c_rad_s", col([](const design::PointDesign& p) { return p.lead_lag.omega_c_rad_s; }), "lead-lag Hll, cutoff by (22)");
+  array(out, "standard_omega_c_rad_s", col([](const design::PointDesign& p) { return p.standard.omega_c_rad_s; }), "standard H, cutoff by (12), (12') with drift");
+  array(out, "lead_lag_omega_c_rad_s", col([](const design::PointDesign& p) { return p.lead_lag.omega_c_rad_s; }), "lead-lag Hll, cutoff by (22), (22') with drift");
   array(out, "lead_lag_v", col([](const design::PointDesign& p) { return p.lead_lag.v; }), "lead-lag v by (19)");
   array(out, "lead_lag_w_rad_s", col([](const design::PointDesign& p) { return p.lead_lag.w_rad_s; }), "lead-lag w by (20) [rad/s]");
-  array(out, "zero_displacement_omega_c_rad_s", col([](const design::PointDesign& p) { return p.zero_displacement.omega_c_rad_s; }), "zero displacement Hzd, cutoff by (29)");
+  array(out, "zero_displacement_omega_c_rad_s", col([](const design::PointDesign& p) { return p.zero_displacement.omega_c_rad_s; }), "zero displacement Hzd, cutoff by (29), (29') with drift");
   array(out, "zero_displacement_a_rad_s", col([](const design::PointDesign& p) { return p.zero_displacement.a_rad_s; }), "zero displacement a by (25) [rad/s]");
   array(out, "pole_zero_omega_c_rad_s", col([](const design::PointDesign& p) { return p.pole_zero.omega_c_rad_s; }), "pole-zero Hpz (30), minimizing (31): cutoff");
   array(out, "pole_zero_gain", col([](const design::PointDesign& p) { return p.pole_zero.gain; }), "pole-zero gain K");
@@ -115,6 +122,10 @@ std::string table_json(const sweep::SweepConfig& c, const sweep::SweepResult& r,
   j["axes"]["spacing"] = {c.omega_p.log_spacing ? "log" : "linear", c.amplitude.log_spacing ? "log" : "linear",
                           c.sigma2.log_spacing ? "log" : "linear"};
   j["zeta"] = c.design.zeta;
+  j["sensor"] = {{"bias_random_walk_m2_s5", c.design.sensor.bias_random_walk_m2_s5},
+                 {"bias_step_m_s2", c.design.sensor.bias_step_m_s2},
+                 {"bias_step_window_s", c.design.sensor.bias_step_window_s},
+                 {"drift_m2_s5", c.design.sensor.intensity_m2_s5()}};
   j["index_order"] = "(i_omega_p * amplitude_count + i_amplitude) * sigma2_count + i_sigma2";
   for (const auto& p : r.points) {
     nlohmann::json point = to_json(p.design);
@@ -198,7 +209,7 @@ void read_shard(const sweep::SweepConfig& c, const std::string& text, const std:
       solve.min_constraint_margin = point.at("min_constraint_margin").is_null() ? INFINITY : point.at("min_constraint_margin").get<double>();
       const std::size_t k = index % s2.size(), jj = (index / s2.size()) % amp.size(), i = index / (s2.size() * amp.size());
       auto& record = r.points[index];
-      record.design = sweep::rebuild_point(c, {wp[i], amp[jj], s2[k]}, solve);
+      record.design = sweep::rebuild_point(c, {wp[i], amp[jj], s2[k], c.design.sensor.intensity_m2_s5()}, solve);
       record.computed = true;
       if (point.contains("ipopt")) {
         record.ipopt_rel_diff = point["ipopt"][0].get<double>();

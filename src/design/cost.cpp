@@ -12,6 +12,7 @@ std::string SeaState::validate() const {
   if (!(std::isfinite(omega_p_rad_s) && omega_p_rad_s > 0)) m << "omega_p_rad_s must be finite and > 0, got " << omega_p_rad_s;
   else if (!(std::isfinite(amplitude_m) && amplitude_m > 0)) m << "amplitude_m must be finite and > 0, got " << amplitude_m;
   else if (!(std::isfinite(sigma2) && sigma2 > 0)) m << "sigma2 must be finite and > 0, got " << sigma2;
+  else if (!(std::isfinite(drift_m2_s5) && drift_m2_s5 >= 0)) m << "drift_m2_s5 must be finite and >= 0, got " << drift_m2_s5;
   return m.str();
 }
 
@@ -39,13 +40,19 @@ std::array<double, 3> errors_at_cost_frequencies(const TransferFunction& h, cons
 double cost(const TransferFunction& h, const SeaState& sea, const CostOptions& options) {
   const VarianceResult noise = noise_variance(h, sea.sigma2, VarianceMethod::analytic);
   if (!noise.ok()) return INFINITY;
+  double drift = 0.0;
+  if (sea.drift_m2_s5 > 0.0) {
+    const VarianceResult d = drift_variance(h, sea.drift_m2_s5, VarianceMethod::analytic);
+    if (!d.ok()) return INFINITY;
+    drift = d.value;
+  }
   const auto e = errors_at_cost_frequencies(h, sea, options);
   double deterministic = 0.0, weight_sum = 0.0;
   for (int i = 0; i < 3; ++i) {
     deterministic += options.weights[i] * (options.error_power == 2 ? e[i] * e[i] : e[i]);
     weight_sum += options.weights[i];
   }
-  return sea.amplitude_m * sea.amplitude_m * deterministic + weight_sum * noise.value;
+  return sea.amplitude_m * sea.amplitude_m * deterministic + weight_sum * (noise.value + drift);
 }
 
 }  // namespace heavekit::design

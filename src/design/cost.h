@@ -1,7 +1,8 @@
 #pragma once
 // The design cost (31), shared by every family so their J compare directly:
-//   J = Ap² Σ_i Q_i e(ω_i)^k + (Q1 + Q2 + Q3) σ²(H),
-//   ω_1 = ωp, ω_2 = r2 ωp, ω_3 = r3 ωp, e(ω) = |1 − (iω)² H(iω)|, σ² the noise variance (9).
+//   J = Ap² Σ_i Q_i e(ω_i)^k + (Q1 + Q2 + Q3) (σ²(H) + σb²(H)),
+//   ω_1 = ωp, ω_2 = r2 ωp, ω_3 = r3 ωp, e(ω) = |1 − (iω)² H(iω)|, σ² the noise variance (9),
+//   σb² = q (1/2π)∫|H/s|² dω the drift term (laws/drift.h; zero for the paper's q = 0).
 // k = 2 (squared relative errors) is heavekit's default, consistent with (11), (21), (28),
 // where the deterministic term is Ap² e²: a variance-like quantity that adds to σ². The
 // printed (31) has k = 1, which mixes an amplitude-like error with a variance; it stays
@@ -20,6 +21,7 @@ struct SeaState {
   double omega_p_rad_s = 0.63;
   double amplitude_m = 1.0;
   double sigma2 = 1e-4;  // σn², (m/s²)²·s, see core/units.h
+  double drift_m2_s5 = 0.0;  // q = qb + Δb²/T, (m/s²)²/s, see core/units.h; 0: the paper's cost
   std::string validate() const;
 };
 
@@ -48,6 +50,11 @@ bool pole_zero_cost(const T* u, const SeaState& sea, const CostOptions& options,
   pole_zero_coefficients(omega_c, u[1], zero, pole, T(zeta), num, den);
   T noise;
   if (phillips_integral(den, num, noise) != PhillipsStatus::ok) return false;
+  T drift(0.0);
+  if (sea.drift_m2_s5 > 0.0) {
+    const std::vector<T> integrated(num.begin(), num.end() - 1);  // K s (s − z) = H(s)/s
+    if (phillips_integral(den, integrated, drift) != PhillipsStatus::ok) return false;
+  }
   const double freq[3] = {1.0, options.frequency_ratios[0], options.frequency_ratios[1]};
   T deterministic(0.0);
   double weight_sum = 0.0;
@@ -62,7 +69,7 @@ bool pole_zero_cost(const T* u, const SeaState& sea, const CostOptions& options,
     deterministic += options.weights[i] * (options.error_power == 2 ? e2 : sqrt(e2));
     weight_sum += options.weights[i];
   }
-  out = sea.amplitude_m * sea.amplitude_m * deterministic + weight_sum * sea.sigma2 * noise;
+  out = sea.amplitude_m * sea.amplitude_m * deterministic + weight_sum * (sea.sigma2 * noise + sea.drift_m2_s5 * drift);
   return true;
 }
 

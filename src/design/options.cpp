@@ -52,6 +52,17 @@ std::string SolverOptions::validate() const {
   return c.m.str();
 }
 
+std::string SensorDrift::validate() const {
+  Checker c;
+  if (!(std::isfinite(bias_random_walk_m2_s5) && bias_random_walk_m2_s5 >= 0.0 && bias_random_walk_m2_s5 <= 1.0))
+    c.m << "sensor.bias_random_walk_m2_s5 must be in [0, 1], got " << bias_random_walk_m2_s5;
+  if (c.ok() && !(std::isfinite(bias_step_m_s2) && std::abs(bias_step_m_s2) <= 5.0))
+    c.m << "sensor.bias_step_m_s2 must be in [-5, 5], got " << bias_step_m_s2;
+  if (c.ok() && !(std::isfinite(bias_step_window_s) && bias_step_window_s >= 0.0 && bias_step_window_s <= 1e7))
+    c.m << "sensor.bias_step_window_s must be in [0, 1e7] (0: no step term), got " << bias_step_window_s;
+  return c.m.str();
+}
+
 std::string LeadLagOptions::validate() const {
   Checker c;
   if (error_scale_factor) c.positive("lead_lag.error_scale_factor", *error_scale_factor);
@@ -61,7 +72,7 @@ std::string LeadLagOptions::validate() const {
 }
 
 std::string DesignOptions::validate() const {
-  for (const std::string& m : {cost.validate(), constraints.validate(), solver.validate(), lead_lag.validate()})
+  for (const std::string& m : {cost.validate(), sensor.validate(), constraints.validate(), solver.validate(), lead_lag.validate()})
     if (!m.empty()) return m;
   if (!(std::isfinite(zeta) && zeta > 0)) {
     std::ostringstream m;

@@ -41,8 +41,25 @@ struct LeadLagOptions {
   std::string validate() const;
 };
 
+// The IMU's slow errors, fixed per sensor like σn² in the paper (core/units.h has the
+// conversions from data-sheet figures). They enter every family's cost as the drift
+// intensity q = qb + Δb²/T (laws/drift.h); all zero gives the paper's laws.
+struct SensorDrift {
+  double bias_random_walk_m2_s5 = 0.0;  // qb [(m/s²)²/s]
+  double bias_step_m_s2 = 0.0;          // Δb, the turn-on bias to expect [m/s²]
+  // T, over which the step's error energy is averaged [s]. 0 (the default) leaves the step
+  // out of the cost: it happens once, at power-up, and weighting it would raise every
+  // cutoff for good (docs/laws.md measures the trade).
+  double bias_step_window_s = 0.0;
+  double intensity_m2_s5() const {
+    return bias_random_walk_m2_s5 + (bias_step_window_s > 0.0 ? bias_step_m_s2 * bias_step_m_s2 / bias_step_window_s : 0.0);
+  }
+  std::string validate() const;
+};
+
 struct DesignOptions {
   CostOptions cost;
+  SensorDrift sensor;
   Constraints constraints;
   SolverOptions solver;
   LeadLagOptions lead_lag;

@@ -8,6 +8,7 @@
 
 #include "core/halton.h"
 #include "core/step_response.h"
+#include "laws/drift.h"
 #include "laws/lead_lag.h"
 #include "laws/numeric.h"
 #include "laws/standard.h"
@@ -45,6 +46,8 @@ void evaluate_design(Design& d, const SeaState& sea, const DesignOptions& option
   const VarianceResult analytic = noise_variance(h, sea.sigma2, VarianceMethod::analytic);
   const VarianceResult lyapunov = noise_variance(h, sea.sigma2, VarianceMethod::lyapunov);
   d.noise_std_m = analytic.ok() ? std::sqrt(analytic.value) : INFINITY;
+  const VarianceResult drift = drift_variance(h, sea.drift_m2_s5, VarianceMethod::analytic);
+  d.drift_std_m = drift.ok() ? std::sqrt(drift.value) : INFINITY;
   d.variance_check_rel_diff =
       analytic.ok() && lyapunov.ok() ? std::abs(analytic.value - lyapunov.value) / analytic.value : INFINITY;
   d.settling_time_s = settling_time_s(h);
@@ -52,7 +55,7 @@ void evaluate_design(Design& d, const SeaState& sea, const DesignOptions& option
 
 double standard_reference_cost(const SeaState& sea, const DesignOptions& options) {
   std::string note;
-  const double wc = clamp_cutoff(laws::standard_optimal_cutoff(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2), sea,
+  const double wc = clamp_cutoff(laws::extended_standard_cutoff(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2, sea.drift_m2_s5), sea,
                                  options.constraints, note);
   return cost(heavekit::transfer_function(StandardFilter{wc, options.zeta}), sea, options.cost);
 }
@@ -60,8 +63,8 @@ double standard_reference_cost(const SeaState& sea, const DesignOptions& options
 Design standard_design(const SeaState& sea, const DesignOptions& options) {
   Design d;
   d.family = Family::standard;
-  d.omega_c_rad_s = clamp_cutoff(laws::standard_optimal_cutoff(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2), sea,
-                                 options.constraints, d.note);  // (12)
+  d.omega_c_rad_s = clamp_cutoff(laws::extended_standard_cutoff(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2, sea.drift_m2_s5), sea,
+                                 options.constraints, d.note);  // (12), or (12') with drift
   d.gain = 1.0;
   d.zero_rad_s = d.pole_rad_s = -d.omega_c_rad_s;  // H as the case K = 1, z = p of Hpz
   evaluate_design(d, sea, options);
@@ -74,10 +77,11 @@ Design lead_lag_design(const SeaState& sea, const DesignOptions& options, double
   double R = 0.0;
   if (options.lead_lag.error_scale_factor) {
     R = *options.lead_lag.error_scale_factor;
-    d.omega_c_rad_s = laws::lead_lag_optimal_cutoff(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2, R);  // (22)
+    d.omega_c_rad_s = laws::extended_lead_lag_cutoff(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2, sea.drift_m2_s5, R);  // (22')
   } else {
     const auto fixed_point =
-        laws::lead_lag_error_scale_factor(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2, options.lead_lag.jonswap_gamma);
+        laws::lead_lag_error_scale_factor(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2, options.lead_lag.jonswap_gamma,
+                                          sea.drift_m2_s5);
     R = fixed_point.R;
     d.omega_c_rad_s = fixed_point.omega_c_rad_s;
   }
@@ -106,8 +110,8 @@ Design lead_lag_design(const SeaState& sea, const DesignOptions& options, double
 Design zero_displacement_design(const SeaState& sea, const DesignOptions& options) {
   Design d;
   d.family = Family::zero_displacement;
-  d.omega_c_rad_s = clamp_cutoff(laws::zd_optimal_cutoff(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2), sea,
-                                 options.constraints, d.note);                   // (29)
+  d.omega_c_rad_s = clamp_cutoff(laws::extended_zd_cutoff(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2, sea.drift_m2_s5),
+                                 sea, options.constraints, d.note);              // (29), or (29') with drift
   d.a_rad_s = laws::zd_optimal_a(d.omega_c_rad_s, sea.omega_p_rad_s);            // (25)
   evaluate_design(d, sea, options);
   return d;
@@ -160,7 +164,8 @@ std::vector<PoleZeroVariables> global_starts(const SeaState& sea, const DesignOp
   variable_bounds(options.constraints, lo, hi);
   std::vector<PoleZeroVariables> starts;
   if (warm_start) starts.push_back(*warm_start);
-  const double r_std = laws::standard_optimal_cutoff(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2) / sea.omega_p_rad_s;
+  const double r_std =
+      laws::extended_standard_cutoff(sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2, sea.drift_m2_s5) / sea.omega_p_rad_s;
   starts.push_back({std::log(r_std), 1.0, -1.0, -1.0});
   const int bases[4] = {2, 3, 5, 7};
   for (int k = 1; k <= options.solver.starts; ++k) {

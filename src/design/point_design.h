@@ -18,6 +18,7 @@ struct Design {
   double J = 0.0;
   std::array<double, 3> errors{};  // e(ωp), e(ω_2), e(ω_3)
   double noise_std_m = 0.0;
+  double drift_std_m = 0.0;  // √ of the drift term σb² (cost.h)
   double variance_check_rel_diff = 0.0;  // Åström against Lyapunov
   double settling_time_s = 0.0;          // 2 % settling of the bias-step response
   bool stable = true;

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "filters/families.h"
+#include "laws/drift.h"
 #include "sea/spectra.h"
 #include "variance/variance.h"
 
@@ -106,10 +107,13 @@ double lead_lag_error_ratio(double wc, double wp, double gamma) {
   return std::sqrt(weighted(hll) / weighted(h));
 }
 
-ErrorScaleFactor lead_lag_error_scale_factor(double wp, double amplitude, double sigma2, double gamma) {
+ErrorScaleFactor lead_lag_error_scale_factor(double wp, double amplitude, double sigma2, double gamma, double q) {
   ErrorScaleFactor out;
+  auto cutoff = [&](double R) {
+    return q > 0.0 ? extended_lead_lag_cutoff(wp, amplitude, sigma2, q, R) : lead_lag_optimal_cutoff(wp, amplitude, sigma2, R);
+  };
   for (out.iterations = 1; out.iterations <= 100; ++out.iterations) {
-    out.omega_c_rad_s = std::min(lead_lag_optimal_cutoff(wp, amplitude, sigma2, out.R), 0.9 * wp);
+    out.omega_c_rad_s = std::min(cutoff(out.R), 0.9 * wp);
     const double next = lead_lag_error_ratio(out.omega_c_rad_s, wp, gamma);
     const bool done = std::abs(next - out.R) <= 1e-10 * out.R;
     out.R = next;
@@ -118,7 +122,7 @@ ErrorScaleFactor lead_lag_error_scale_factor(double wp, double amplitude, double
       break;
     }
   }
-  out.omega_c_rad_s = std::min(lead_lag_optimal_cutoff(wp, amplitude, sigma2, out.R), 0.9 * wp);
+  out.omega_c_rad_s = std::min(cutoff(out.R), 0.9 * wp);
   return out;
 }
 

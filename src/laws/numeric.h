@@ -35,6 +35,8 @@ struct ErrorScaleFactor {
   bool converged = false;
 };
 double lead_lag_error_ratio(double omega_c, double omega_p, double gamma);
-ErrorScaleFactor lead_lag_error_scale_factor(double omega_p, double amplitude, double sigma2, double gamma = 3.3);
+// With a drift intensity q > 0 the cutoff law is (22') of laws/drift.h instead of (22).
+ErrorScaleFactor lead_lag_error_scale_factor(double omega_p, double amplitude, double sigma2, double gamma = 3.3,
+                                             double q = 0.0);
 
 }  // namespace heavekit::laws

@@ -91,7 +91,7 @@ SweepConfig parse_config(const std::string& text, const std::string& source_name
   } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers beyond double
     throw std::invalid_argument("config: not valid JSON: " + std::string(e.what()));
   }
-  only_keys(j, "(top level)", {"axes", "cost", "constraints", "solver", "lead_lag", "output", "interpolation_samples", "comment"});
+  only_keys(j, "(top level)", {"axes", "cost", "sensor", "constraints", "solver", "lead_lag", "output", "interpolation_samples", "comment"});
   SweepConfig c;
   const json& axes = required(j, "(top level)", "axes");
   only_keys(axes, "axes", {"omega_p_rad_s", "amplitude_m", "sigma2_m2_s3"});
@@ -114,6 +114,13 @@ SweepConfig parse_config(const std::string& text, const std::string& source_name
     list("weights", 3, d.cost.weights.data());
     list("frequency_ratios", 2, d.cost.frequency_ratios.data());
     optional(k, "cost", "error_power", d.cost.error_power, integer);
+  }
+  if (j.contains("sensor")) {
+    const json& k = j["sensor"];
+    only_keys(k, "sensor", {"bias_random_walk_m2_s5", "bias_step_m_s2", "bias_step_window_s", "comment"});
+    optional(k, "sensor", "bias_random_walk_m2_s5", d.sensor.bias_random_walk_m2_s5, number);
+    optional(k, "sensor", "bias_step_m_s2", d.sensor.bias_step_m_s2, number);
+    optional(k, "sensor", "bias_step_window_s", d.sensor.bias_step_window_s, number);
   }
   if (j.contains("constraints")) {
     const json& k = j["constraints"];

@@ -50,7 +50,7 @@ SweepResult run_sweep(const SweepConfig& config, const RunOptions& options) {
       std::optional<design::PoleZeroVariables> warm;
       for (int i = 0; i < config.omega_p.count; ++i) {
         const design::SeaState sea{wp[static_cast<std::size_t>(i)], amp[static_cast<std::size_t>(j)],
-                                   s2[static_cast<std::size_t>(k)]};
+                                   s2[static_cast<std::size_t>(k)], config.design.sensor.intensity_m2_s5()};
         design::SolveReport solve;
         const design::Design pole_zero = design::pole_zero_design(sea, config.design, warm ? &*warm : nullptr, solve);
         warm = solve.variables;
@@ -112,7 +112,7 @@ InterpolationQuality interpolation_quality(const SweepConfig& config, const Swee
     }
     runtime::AxisPosition<double> pos[3];
     for (int k = 0; k < 3; ++k) pos[k] = runtime::locate(grid.axes[k], x[k]);
-    const design::SeaState sea{x[0], x[1], x[2]};
+    const design::SeaState sea{x[0], x[1], x[2], config.design.sensor.intensity_m2_s5()};
     const double wc = runtime::interpolate(grid, table[0].data(), pos), K = runtime::interpolate(grid, table[1].data(), pos);
     const double z = runtime::interpolate(grid, table[2].data(), pos), p = runtime::interpolate(grid, table[3].data(), pos);
     const TransferFunction h = transfer_function(PoleZeroFilter{wc, K, z, p, config.design.zeta});

@@ -92,6 +92,33 @@ VarianceResult noise_variance(const TransferFunction& h, double sigma2, Variance
   return result;
 }
 
+bool divide_by_s(const TransferFunction& h, TransferFunction& out) {
+  std::vector<double> num = h.numerator().coefficients();
+  if (num.empty()) {
+    out = h;
+    return true;
+  }
+  if (num.back() != 0.0) return false;
+  num.pop_back();
+  if (num.empty()) num.push_back(0.0);
+  out = TransferFunction(Polynomial(num), h.denominator());
+  return true;
+}
+
+VarianceResult drift_variance(const TransferFunction& h, double q, VarianceMethod method) {
+  TransferFunction integrated;
+  if (!divide_by_s(h, integrated)) {
+    VarianceResult r;
+    r.status = VarianceStatus::marginal;
+    r.message = "H has no zero at the origin: a bias random walk's position error grows without bound";
+    return r;
+  }
+  VarianceResult r = noise_variance(integrated, q, method);
+  if (r.status == VarianceStatus::invalid_input && !(std::isfinite(q) && q >= 0.0))
+    r.message = "bias random walk intensity q must be finite and >= 0, got " + std::to_string(q);
+  return r;
+}
+
 namespace detail {
 
 VarianceResult variance_analytic(const TransferFunction& h) {

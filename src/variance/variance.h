@@ -37,6 +37,14 @@ VarianceStatus classify_for_variance(const TransferFunction& h, std::string* mes
 
 VarianceResult noise_variance(const TransferFunction& h, double sigma2, VarianceMethod method);
 
+// The variance a bias random walk of intensity q [(m/s²)²/s] leaves in the estimate,
+// q · (1/2π) ∫ |H(iω)|²/ω² dω: the noise variance of H(s)/s (laws/drift.h). Finite only if H
+// has a zero at the origin; without one the status is `marginal` (the error grows without
+// bound). The same integral times Δb² is the energy of the answer to a bias step Δb.
+VarianceResult drift_variance(const TransferFunction& h, double q, VarianceMethod method);
+// H(s)/s, when H has a zero at the origin (its numerator's constant coefficient is 0).
+bool divide_by_s(const TransferFunction& h, TransferFunction& out);
+
 // The individual methods assume an already classified (stable, strictly proper) system
 // and return the unit-noise integral (1/2π)∫|H|² dω.
 namespace detail {
