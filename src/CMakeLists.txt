@@ -16,6 +16,7 @@ add_library(heavekit_design STATIC
   laws/verify_standard.cpp
   laws/verify_lead_lag.cpp
   laws/verify_zero_displacement.cpp
+  laws/verify_drift.cpp
   design/cost.cpp
   design/options.cpp
   design/point_design.cpp

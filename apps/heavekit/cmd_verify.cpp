@@ -86,6 +86,9 @@ Command add_verify_command(CLI::App& root) {
   app->add_option("--omega-p-count", opt->verify.omega_p_count, "points in ωp over [0.2, 2] rad/s")->capture_default_str();
   app->add_option("--R", opt->verify.error_scale_factor, "error scale factor R of (21), (22); default: computed (see docs)");
   app->add_option("--gamma", opt->verify.jonswap_gamma, "JONSWAP peak enhancement for computing R")->capture_default_str();
+  app->add_option("--drift", opt->verify.drift, "drift intensities q [(m/s²)²/s] for the extended laws (12'), (22'), (29')")
+      ->delimiter(',')
+      ->capture_default_str();
   app->add_flag("--json", opt->json, "print JSON");
   app->add_flag("--series", opt->series, "with --json: every check's deviation at every grid point, for plotting");
   app->add_option("--out", opt->out, "write to this file (atomically) instead of stdout");

@@ -33,6 +33,8 @@ std::string VerifyOptions::validate() const {
     if (m.str().empty()) positive("amplitudes_m[]", a);
   for (double s : sigma2)
     if (m.str().empty()) positive("sigma2[]", s);
+  for (double q : drift)
+    if (m.str().empty() && !(std::isfinite(q) && q > 0.0 && q <= 1.0)) m << "drift[] must be in (0, 1], got " << q;
   if (m.str().empty() && error_scale_factor && !(std::isfinite(*error_scale_factor) && *error_scale_factor > 0.0))
     m << "error_scale_factor must be finite and > 0, got " << *error_scale_factor;
   if (m.str().empty() && (amplitudes_m.empty() || sigma2.empty())) m << "amplitudes_m and sigma2 must not be empty";
@@ -47,6 +49,7 @@ VerifyReport verify_laws(const VerifyOptions& options) {
   detail::verify_standard(options, report);
   detail::verify_lead_lag(options, report);
   detail::verify_zero_displacement(options, report);
+  detail::verify_drift(options, report);
   return report;
 }
 

@@ -17,6 +17,7 @@ struct VerifyOptions {
   int omega_p_count = 5;
   std::vector<double> amplitudes_m{0.1, 0.5, 2.0, 8.0};
   std::vector<double> sigma2{1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2};
+  std::vector<double> drift{1e-11, 1e-9, 1e-7};  // q = qb + Δb²/T [(m/s²)²/s] for the extended laws
   double jonswap_gamma = 3.3;  // for the error scale factor R
   std::optional<double> error_scale_factor;  // the user's R for (21), (22); computed when empty
   // Empty when valid, else a message naming the field and the value.
@@ -92,6 +93,7 @@ std::map<std::string, double> where_sea(const SeaPoint& p, double ratio);
 void verify_standard(const VerifyOptions& o, VerifyReport& report);
 void verify_lead_lag(const VerifyOptions& o, VerifyReport& report);
 void verify_zero_displacement(const VerifyOptions& o, VerifyReport& report);
+void verify_drift(const VerifyOptions& o, VerifyReport& report);
 }  // namespace detail
 
 }  // namespace heavekit::laws
