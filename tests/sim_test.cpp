@@ -305,3 +305,41 @@ TEST_CASE("calm sea: no runaway, calm reported, the output within 5 cm almost al
     CHECK(r.scores[i].max_m < 0.15);
   }
 }
+
+TEST_CASE("constant-bias (issue 7's record): after settling, standard ≤ 4 % of Hs and pole-zero ≤ 1.8 %; from start, the turn-on transient dominates") {
+  const auto r = run_scenario("constant-bias");
+  check_sane(r);
+  const double hs = sim::heave_truth(r.scenario.sea, r.scenario.vessel, r.scenario.band_low_rad_s(), r.scenario.band_high_rad_s()).hs_m;
+  CHECK(hs == Approx(6.0).epsilon(0.03));
+  CHECK(r.of(Family::standard).rms_m <= 0.04 * hs);
+  CHECK(r.of(Family::pole_zero).rms_m <= 0.018 * hs);
+  // Scored from the first sample the step answer Δb·H(s)/s is most of the error (docs/laws.md).
+  for (const auto& s : r.scores) CHECK(s.rms_from_start_m > 5.0 * s.rms_m);
+  // ... and the runtime says so: settling until the first sea-state estimate, and beyond
+  // that only while the drift monitor sees the transient.
+  CHECK(r.of(Family::pole_zero).settling_time_s > 300.0);
+}
+
+TEST_CASE("realistic-mems: the drift-aware tables keep the adaptive pole-zero filter within max(5 cm, 5 %) ≥ 95 % of the time at Tp 5-10 s") {
+  for (double tp : {5.0, 8.0, 10.0}) {
+    INFO("Tp " << tp);
+    ScenarioResult r;
+    r.scenario = sim::scenario("realistic-mems");
+    r.scenario.sea.systems[0].omega_p_rad_s = sea::omega_p_from_period(tp);
+    r.trial = sim::run_trial(r.scenario);
+    sim::RunOptions o;
+    o.sigma2_m2_s3 = r.scenario.imu.sigma2_m2_s3;
+    o.families = {Family::pole_zero};
+    r.runs = sim::run_filters(json_tables().view(), r.trial.accelerometer_m_s2, r.scenario.sample_rate_hz, o);
+    r.scores.push_back(sim::score(r.runs[0], r.trial.truth.heave_m, r.scenario.sample_rate_hz));
+    CHECK(r.scores[0].settled);
+    CHECK(r.scores[0].within_spec_share >= 0.95);
+  }
+}
+
+TEST_CASE("realistic-fog: a navigation-grade IMU; every correction beats the standard filter, pole-zero within spec ≥ 99 %") {
+  const auto r = run_scenario("realistic-fog");
+  check_sane(r);
+  for (Family f : {Family::lead_lag, Family::zero_displacement, Family::pole_zero}) CHECK(r.of(f).rms_m < r.of(Family::standard).rms_m);
+  CHECK(r.of(Family::pole_zero).within_spec_share >= 0.99);
+}

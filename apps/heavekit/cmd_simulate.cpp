@@ -131,6 +131,12 @@ Command add_simulate_command(CLI::App& root) {
     const double filters_s = std::chrono::duration<double>(done - synthesized).count();
     report["scenario"] = sim::scenario_json(s);
     report["truth"] = report["scenario"]["truth"];
+    const double hs = report["truth"]["heave_hs_m"].get<double>();
+    for (auto& [name, f] : report["filters"].items()) {
+      (void)name;
+      for (const char* key : {"rms_m", "max_m", "rms_from_start_m", "max_from_start_m"})
+        if (!f[key].is_null()) f[std::string(key).substr(0, std::string(key).size() - 2) + "_pct_of_hs"] = 100.0 * f[key].get<double>() / hs;
+    }
     if (s.name == "paper-table1") report["paper_table1"] = sim::paper_table1();
     report["run"]["synthesis_s"] = synthesis_s;
     report["run"]["filters_s"] = filters_s;

@@ -117,6 +117,17 @@ std::vector<FilterRun> run_filters(const runtime::DesignTableView& table, const 
 Score score(const FilterRun& run, const std::vector<double>& ref, double rate, bool remove_reference_mean) {
   Score s;
   const std::size_t n = std::min(run.heave_m.size(), ref.size());
+  if (n > 0) {
+    double whole_mean = 0.0, whole_sum = 0.0;
+    if (remove_reference_mean)
+      for (std::size_t k = 0; k < n; ++k) whole_mean += ref[k] / static_cast<double>(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double e = std::fabs(run.heave_m[k] - (ref[k] - whole_mean));
+      whole_sum += e * e;
+      s.max_from_start_m = std::max(s.max_from_start_m, e);
+    }
+    s.rms_from_start_m = std::sqrt(whole_sum / static_cast<double>(n));
+  }
   std::size_t begin = n;
   while (begin > 0 && !(run.status[begin - 1] & runtime::heave_settling)) --begin;
   if (begin >= n) return s;  // never settled

@@ -38,6 +38,9 @@ struct Score {
   double settling_time_s = 0.0;  // first sample after which the status never says settling again
   double scored_s = 0.0;
   double rms_m = 0.0, max_m = 0.0;
+  // Over the whole record, from the first sample: what an operator sees from power-up,
+  // the turn-on transient included (scored whether or not the filter settled).
+  double rms_from_start_m = 0.0, max_from_start_m = 0.0;
   double spec_tolerance_m = 0.0;  // max(5 cm, 5 % of the reference amplitude √2·std)
   double within_spec_share = 0.0;
   double best_lag_s = 0.0;        // delay of the estimate against the reference (> 0: late)

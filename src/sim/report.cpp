@@ -56,6 +56,8 @@ nlohmann::json filters_report(const std::vector<FilterRun>& runs, const std::vec
         {"scored_s", s.scored_s},
         {"rms_m", number_or_null(s.rms_m, ok)},
         {"max_m", number_or_null(s.max_m, ok)},
+        {"rms_from_start_m", s.rms_from_start_m},
+        {"max_from_start_m", s.max_from_start_m},
         {"rms_pct_of_standard", number_or_null(standard ? 100.0 * s.rms_m / standard->rms_m : NAN, ok)},
         {"max_pct_of_standard", number_or_null(standard ? 100.0 * s.max_m / standard->max_m : NAN, ok)},
         {"spec_tolerance_m", number_or_null(s.spec_tolerance_m, ok)},
@@ -115,19 +117,30 @@ std::string report_text(const nlohmann::json& r) {
     std::snprintf(b, sizeof b, format, x.get<double>());
     return std::string(b);
   };
-  std::snprintf(line, sizeof line, "%-18s %9s %9s %9s %8s %8s %8s %8s %8s %8s %8s\n", "filter", "settle_s", "rms_m",
-                "max_m", "rms_%std", "max_%std", "in_spec%", "lag_s", "wp_est", "Ap_est", "wc_mean");
+  const bool hs = r.contains("truth") && r["truth"].contains("heave_hs_m");
+  std::snprintf(line, sizeof line, "%-18s %9s %9s %9s %8s %8s %8s %8s %8s %8s %8s %s\n", "filter", "settle_s", "rms_m",
+                "max_m", "rms_%std", "max_%std", "in_spec%", "lag_s", "wp_est", "Ap_est", "wc_mean",
+                hs ? "  rms_%Hs  from_start_rms_m from_start_%Hs" : "  from_start_rms_m");
   out << line;
   for (Family family : all_families) {
     const std::string name = json_name(family);
     if (!r.at("filters").contains(name)) continue;
     const nlohmann::json& f = r["filters"][name];
-    std::snprintf(line, sizeof line, "%-18s %9s %9s %9s %8s %8s %8s %8s %8s %8s %8s\n", name.c_str(),
+    std::string tail;
+    if (hs) {
+      const double h = r["truth"]["heave_hs_m"].get<double>();
+      tail = "  " + num(f["rms_m"].is_null() ? f["rms_m"] : nlohmann::json(100.0 * f["rms_m"].get<double>() / h), "%7.2f") +
+             "  " + num(f["rms_from_start_m"], "%16.4f") + " " +
+             num(nlohmann::json(100.0 * f["rms_from_start_m"].get<double>() / h), "%14.2f");
+    } else {
+      tail = "  " + num(f["rms_from_start_m"], "%16.4f");
+    }
+    std::snprintf(line, sizeof line, "%-18s %9s %9s %9s %8s %8s %8s %8s %8s %8s %8s%s\n", name.c_str(),
                   num(f["settling_time_s"], "%.0f").c_str(), num(f["rms_m"], "%.4f").c_str(), num(f["max_m"], "%.4f").c_str(),
                   num(f["rms_pct_of_standard"], "%.1f").c_str(), num(f["max_pct_of_standard"], "%.1f").c_str(),
                   num(f["within_spec_pct"], "%.1f").c_str(), num(f["best_lag_s"], "%.3f").c_str(),
                   num(f["omega_p_estimated_rad_s"], "%.3f").c_str(), num(f["amplitude_estimated_m"], "%.3f").c_str(),
-                  num(f["omega_c_mean_rad_s"], "%.4f").c_str());
+                  num(f["omega_c_mean_rad_s"], "%.4f").c_str(), tail.c_str());
     out << line;
   }
   for (Family family : all_families) {

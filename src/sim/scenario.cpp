@@ -28,6 +28,33 @@ ImuModel industrial_mems() {
   return imu;
 }
 
+// A good MEMS IMU, the default tables' sensor (tables/default.json), as an MTi-class data
+// sheet gives it: 60 µg/√Hz, a 3 mg turn-on bias, in-run bias instability 15 µg (read at
+// 100 s: qb = 3B²/τ, core/units.h), 0.1 %
+// scale error, 24-bit samples over ±8 g.
+ImuModel good_mems() {
+  ImuModel imu;
+  const double density = 60e-6 * imu.gravity_m_s2;
+  imu.sigma2_m2_s3 = density * density / 2.0;
+  imu.bias_m_s2 = 3e-3 * imu.gravity_m_s2;
+  imu.bias_random_walk_m2_s5 = 3.0 * std::pow(15e-6 * imu.gravity_m_s2, 2) / 100.0;
+  imu.scale_error = 1e-3;
+  imu.quantization_m_s2 = 16.0 * imu.gravity_m_s2 / 16777216.0;
+  return imu;
+}
+
+// A fibre-optic-gyro class IMU (navigation grade; its accelerometers servo or quartz):
+// 20 µg/√Hz, a 0.5 mg turn-on bias, bias instability 5 µg read at 300 s, 100 ppm scale error.
+ImuModel fog_class() {
+  ImuModel imu;
+  const double density = 20e-6 * imu.gravity_m_s2;
+  imu.sigma2_m2_s3 = density * density / 2.0;
+  imu.bias_m_s2 = 0.5e-3 * imu.gravity_m_s2;
+  imu.bias_random_walk_m2_s5 = 3.0 * std::pow(5e-6 * imu.gravity_m_s2, 2) / 300.0;
+  imu.scale_error = 1e-4;
+  return imu;
+}
+
 std::string system_error(const sea::WaveSystem& w, const std::string& field) {
   if (!(w.hs_m >= 0.0 && w.hs_m <= 30.0)) return field + ".hs_m must be in [0, 30] m, got " + std::to_string(w.hs_m);
   if (!(w.omega_p_rad_s >= 0.15 && w.omega_p_rad_s <= 5.0))
@@ -86,7 +113,8 @@ std::string Scenario::validate() const {
 }
 
 const std::vector<std::string>& scenario_names() {
-  static const std::vector<std::string> names{"paper-table1", "long-swell", "wind-sea", "bimodal", "sea-state-change", "calm"};
+  static const std::vector<std::string> names{"paper-table1", "long-swell",     "wind-sea",       "bimodal",      "sea-state-change",
+                                               "calm",         "constant-bias", "realistic-mems", "realistic-fog"};
   return names;
 }
 
@@ -118,6 +146,27 @@ Scenario scenario(const std::string& name) {
   } else if (name == "calm") {
     s.description = "Calm sea: JONSWAP Hs 0.04 m, Tp 6 s: below the estimator's calm threshold";
     s.sea = one(0.04, 6.0, 3.3);
+  } else if (name == "constant-bias") {
+    s.description = "A constant bias: JONSWAP Hs 6 m, ωp 0.63 rad/s, γ 3.3, no vessel, 30 min; bias 0.02 m/s², "
+                    "white noise 0.01 m/s² per sample at 100 Hz (σn² = 1e-6), nothing else";
+    s.sea = one(6.0, 2.0 * M_PI / 0.63, 3.3);
+    s.omega_min_rad_s = 0.2;
+    s.omega_max_rad_s = 3.0;
+    s.vessel = {};
+    s.imu = ImuModel{};
+    s.imu.bias_m_s2 = 0.02;
+    s.imu.sigma2_m2_s3 = 1e-4 / s.sample_rate_hz;
+    s.duration_s = 1800.0;
+  } else if (name == "realistic-mems") {
+    s.description = "A good MEMS IMU (60 µg/√Hz, 3 mg turn-on bias, 15 µg bias instability, 0.1 % scale) on a supply "
+                    "vessel: JONSWAP Hs 4 m, Tp 10 s, γ 3.3, 1 h";
+    s.sea = one(4.0, 10.0, 3.3);
+    s.imu = good_mems();
+  } else if (name == "realistic-fog") {
+    s.description = "A FOG-class IMU (20 µg/√Hz, 0.5 mg turn-on bias, 5 µg bias instability, 100 ppm scale) on a supply "
+                    "vessel: JONSWAP Hs 4 m, Tp 10 s, γ 3.3, 1 h";
+    s.sea = one(4.0, 10.0, 3.3);
+    s.imu = fog_class();
   } else {
     std::string known;
     for (const auto& n : scenario_names()) known += (known.empty() ? "" : ", ") + n;
