@@ -20,6 +20,7 @@ add_library(heavekit_design STATIC
   design/cost.cpp
   design/options.cpp
   design/point_design.cpp
+  design/spectral_cost.cpp
   codegen/design_json.cpp
   design/ipopt_solver.cpp
   io/sha256.cpp

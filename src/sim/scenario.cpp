@@ -191,6 +191,19 @@ HeaveTruth heave_truth(const sea::SeaSpectrum& s, const VesselResponse& vessel, 
   return t;
 }
 
+design::SpectralSea spectral_sea(const Scenario& s, double drift_m2_s5) {
+  design::SpectralSea out;
+  const sea::SeaSpectrum sp = s.sea;
+  const VesselResponse vessel = s.vessel;
+  out.heave_density = [sp, vessel](double w) { return sp.density(w) * std::norm(vessel.at(w)); };
+  out.band_low_rad_s = s.band_low_rad_s();
+  out.band_high_rad_s = s.band_high_rad_s();
+  out.omega_p_rad_s = heave_truth(s.sea, s.vessel, out.band_low_rad_s, out.band_high_rad_s).omega_p_rad_s;
+  out.sigma2 = s.imu.sigma2_m2_s3;
+  out.drift_m2_s5 = drift_m2_s5;
+  return out;
+}
+
 namespace {
 
 std::vector<sea::WaveComponent> components_of(const Scenario& s, const sea::SeaSpectrum& sp, std::uint64_t seed) {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "design/spectral_cost.h"
 #include "sea/spectra.h"
 #include "sea/synthesis.h"
 #include "sim/imu.h"
@@ -50,6 +51,10 @@ struct HeaveTruth {
   double omega_p_rad_s = 0.0, amplitude_m = 0.0, hs_m = 0.0;
 };
 HeaveTruth heave_truth(const sea::SeaSpectrum& s, const VesselResponse& vessel, double lo, double hi);
+
+// The scenario's first sea as the spectral cost sees it: heave spectrum S(ω)|RAO|² over the
+// synthesis band, the IMU's σn², and the drift intensity the design assumes.
+design::SpectralSea spectral_sea(const Scenario& s, double drift_m2_s5);
 
 // The true heave (and derivatives) and the IMU's samples of it.
 struct Trial {

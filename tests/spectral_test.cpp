@@ -1,0 +1,72 @@
+// The spectrum-weighted error: its fixed grid against adaptive quadrature, its optimum
+// against the (31) design and an independent SciPy optimum, and what it proves about the
+// realistic-mems goal at long periods.
+#include <catch2/catch.hpp>
+
+#include "design/spectral_cost.h"
+#include "sim/scenario.h"
+#include "test_support.h"
+
+using namespace heavekit;
+using heavekit::test::rel_diff;
+
+namespace {
+design::SpectralSea mems_sea(double tp) {
+  sim::Scenario s = sim::scenario("realistic-mems");
+  s.sea.systems[0].omega_p_rad_s = sea::omega_p_from_period(tp);
+  return sim::spectral_sea(s, s.imu.bias_random_walk_m2_s5);
+}
+}  // namespace
+
+TEST_CASE("the optimizer's fixed grid integrates the wave term as adaptive Gauss-Kronrod does") {
+  const design::SpectralSea sea = mems_sea(10.0);
+  const design::SpectralGrid grid = design::spectral_grid(sea);
+  for (const TransferFunction& h : {transfer_function(StandardFilter{0.03}), transfer_function(PoleZeroFilter{0.07, 0.93, -0.23, -0.0175})}) {
+    double wave = 0.0;
+    for (std::size_t i = 0; i < grid.omega.size(); ++i)
+      wave += grid.weight[i] * std::norm(1.0 + grid.omega[i] * grid.omega[i] * h.at_frequency(grid.omega[i]));
+    const design::SpectralError e = design::spectral_error(h, sea);
+    REQUIRE(e.ok);
+    CHECK(rel_diff(wave, e.wave_m2) < 1e-6);
+  }
+  double m0 = 0.0;
+  for (double w : grid.weight) m0 += w;
+  CHECK(4.0 * std::sqrt(m0) == Approx(4.958).epsilon(0.002));  // the heave Hs of the SciPy reference
+}
+
+TEST_CASE("the spectral pole-zero optimum: no worse than the (31) design on the true error, and SciPy's value") {
+  const struct {
+    double tp, scipy_rms_m;
+  } cases[] = {{10.0, 0.0362}, {12.0, 0.0452}, {20.0, 0.0782}};  // tests/data/spectral_pole_zero_reference.py
+  for (const auto& c : cases) {
+    INFO("Tp " << c.tp);
+    const design::SpectralSea sea = mems_sea(c.tp);
+    design::SolveReport report;
+    const design::Design spectral = design::spectral_pole_zero_design(sea, design::DesignOptions{}, report);
+    const double rms = std::sqrt(design::spectral_error(spectral.transfer_function(butterworth_zeta), sea).total_m2());
+    CHECK(rms == Approx(c.scipy_rms_m).epsilon(0.01));
+    // The (31) design at the same sea's peak and amplitude.
+    design::SolveReport r31;
+    double m0 = 0.0;
+    for (double w : design::spectral_grid(sea).weight) m0 += w;
+    const design::Design j31 =
+        design::pole_zero_design({sea.omega_p_rad_s, std::sqrt(2.0 * m0), sea.sigma2, sea.drift_m2_s5}, design::DesignOptions{}, nullptr, r31);
+    CHECK(rms <= std::sqrt(design::spectral_error(j31.transfer_function(butterworth_zeta), sea).total_m2()) * (1 + 1e-9));
+  }
+}
+
+TEST_CASE("realistic-mems at Tp 20 s: no pole-zero filter can be within max(5 cm, 5 %) 95 % of the time") {
+  // A Gaussian error is within ±tol 95 % of the time only if its RMS is ≤ tol/1.96; the best
+  // pole-zero filter for the true spectrum is above that at Tp 20 s, below it at 10 s.
+  for (double tp : {10.0, 20.0}) {
+    const design::SpectralSea sea = mems_sea(tp);
+    double m0 = 0.0;
+    for (double w : design::spectral_grid(sea).weight) m0 += w;
+    const double tolerance = std::max(0.05, 0.05 * std::sqrt(2.0 * m0));
+    design::SolveReport report;
+    const design::Design best = design::spectral_pole_zero_design(sea, design::DesignOptions{}, report);
+    const double rms = std::sqrt(design::spectral_error(best.transfer_function(butterworth_zeta), sea).total_m2());
+    INFO("Tp " << tp << " best RMS " << rms << " tolerance " << tolerance);
+    CHECK((rms > tolerance / 1.96) == (tp == 20.0));
+  }
+}
