@@ -21,6 +21,7 @@ add_library(heavekit_design STATIC
   design/options.cpp
   design/point_design.cpp
   design/spectral_cost.cpp
+  limit/wiener.cpp
   codegen/design_json.cpp
   design/ipopt_solver.cpp
   io/sha256.cpp

@@ -1,0 +1,99 @@
+// heavekit limit: the RMS error of the best causal linear heave estimator for a sea and a
+// sensor (limit/wiener.h), the delayed and non-causal bounds, and an independent FIR check.
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "commands.h"
+#include "core/units.h"
+#include "evaluation_cli.h"
+#include "limit/wiener.h"
+#include "sea/spectra.h"
+
+namespace heavekit::cli {
+
+Command add_limit_command(CLI::App& root) {
+  struct Options {
+    double hs = 0.0, gamma = 3.3, delay = 0.0;
+    std::optional<double> omega_p, tp, sigma2, density;
+    std::vector<double> band{0.2, 3.0};
+    std::string spectrum = "jonswap", bias = "constant", out;
+    int taps = 4000;
+    double fir_rate = 8.0;
+    bool no_check = false, json = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* app = root.add_subcommand("limit", "The best causal linear estimator's RMS error for a sea and a sensor (Wiener-Kolmogorov)");
+  app->add_option("--hs", o->hs, "significant wave height Hs [m]")->required()->check(finite_in(0.001, 30));
+  auto* wp = app->add_option("--omega-p", o->omega_p, "peak frequency ωp [rad/s]")->check(finite_in(0.05, 10));
+  app->add_option("--tp", o->tp, "peak period [s]")->check(finite_in(0.6, 120))->excludes(wp);
+  app->add_option("--gamma", o->gamma, "JONSWAP peak enhancement (1: Pierson-Moskowitz)")->capture_default_str()->check(finite_in(1, 10));
+  app->add_option("--spectrum", o->spectrum, "jonswap | pm (Pierson-Moskowitz, γ = 1)")->capture_default_str()->check(CLI::IsMember({"jonswap", "pm"}));
+  app->add_option("--band", o->band, "LO,HI: the sea's energy band [rad/s], zero outside")->delimiter(',')->expected(2)->capture_default_str();
+  auto* s2 = app->add_option("--sigma2", o->sigma2, "white noise σn² [(m/s²)²·s], Snn(ω) = σn²")->check(finite_in(1e-14, 10));
+  app->add_option("--noise-density", o->density, "white noise as a data-sheet density [µg/√Hz]")->check(finite_in(1e-6, 1e5))->excludes(s2);
+  app->add_option("--bias", o->bias, "none | constant | ramp: the bias the estimator must reject")->capture_default_str()->check(CLI::IsMember({"none", "constant", "ramp"}));
+  app->add_option("--delay", o->delay, "also the error of estimating p(t − D) [s]")->capture_default_str()->check(finite_in(0, 600));
+  app->add_option("--fir-taps", o->taps, "taps of the FIR Wiener check")->capture_default_str()->check(CLI::Range(16, 20000));
+  app->add_option("--fir-rate", o->fir_rate, "sample rate of the FIR check [Hz]: 1, 2, 4, 8 or 16")->capture_default_str()->check(CLI::IsMember({1.0, 2.0, 4.0, 8.0, 16.0}));
+  app->add_flag("--no-check", o->no_check, "skip the FIR check");
+  app->add_flag("--json", o->json, "print JSON");
+  app->add_option("--out", o->out, "write to this file (atomically) instead of stdout");
+  auto run = [o]() {
+    if (!o->omega_p && !o->tp) throw std::invalid_argument("--omega-p or --tp is required");
+    if (!o->sigma2 && !o->density) throw std::invalid_argument("--sigma2 or --noise-density is required");
+    const double omega_p = o->omega_p ? *o->omega_p : sea::omega_p_from_period(*o->tp);
+    const double sigma2 = o->sigma2 ? *o->sigma2 : units::sigma2_from_density_ug_per_sqrt_hz(*o->density);
+    const double gamma = o->spectrum == "pm" ? 1.0 : o->gamma;
+    if (!(o->band[0] > 0.0 && o->band[1] > o->band[0] && std::isfinite(o->band[1])))
+      throw std::invalid_argument("--band must be LO,HI with 0 < LO < HI, got " + std::to_string(o->band[0]) + "," + std::to_string(o->band[1]));
+    limit::LimitOptions options;
+    const double hs = o->hs;
+    options.heave_density = [hs, omega_p, gamma](double w) { return sea::jonswap(w, hs, omega_p, gamma); };
+    options.band_low_rad_s = o->band[0];
+    options.band_high_rad_s = o->band[1];
+    options.sigma2 = sigma2;
+    options.bias = limit::bias_from_string(o->bias);
+    options.delay_s = o->delay;
+    options.fir_check = !o->no_check;
+    options.fir_taps = o->taps;
+    options.fir_rate_hz = o->fir_rate;
+    options.omega_max_rad_s = std::max(16.0 * M_PI, std::ceil(2.0 * o->band[1] / (16.0 * M_PI)) * 16.0 * M_PI);
+    if (const std::string m = options.validate(); !m.empty()) throw std::invalid_argument(m);
+    const auto start = std::chrono::steady_clock::now();
+    const limit::LimitResult r = limit::causal_limit(options);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    nlohmann::json j{{"causal_rms_m", r.causal_rms_m},
+                     {"delayed_rms_m", r.delayed_rms_m},
+                     {"delay_s", o->delay},
+                     {"noncausal_rms_m", r.noncausal_rms_m},
+                     {"signal_rms_m", r.signal_rms_m},
+                     {"causal_pct_of_hs", 100.0 * r.causal_rms_m / hs},
+                     {"sea", {{"spectrum", o->spectrum}, {"hs_m", hs}, {"omega_p_rad_s", omega_p}, {"gamma", gamma}, {"band_rad_s", o->band}}},
+                     {"sensor", {{"sigma2_m2_s3", sigma2}, {"bias", o->bias}}},
+                     {"method", "Wiener-Kolmogorov spectral factorization by the folded cepstrum on 2^" +
+                                    std::to_string(options.log2_points) + " points over |ω| ≤ " + std::to_string(options.omega_max_rad_s) + " rad/s"},
+                     {"parseval_rel_error", r.parseval_rel_error},
+                     {"seconds", seconds}};
+    if (r.fir_checked)
+      j["fir_check"] = {{"rms_m", r.fir_rms_m}, {"unconstrained_rms_m", r.fir_unconstrained_rms_m}, {"taps", o->taps},
+                        {"rate_hz", o->fir_rate}, {"rel_diff", r.fir_rel_diff}};
+    std::ostringstream text;
+    text << std::setprecision(5) << "sea: " << o->spectrum << " Hs " << hs << " m, ωp " << omega_p << " rad/s, γ " << gamma << ", band "
+         << o->band[0] << "-" << o->band[1] << " rad/s; σn² " << sigma2 << " (m/s²)²·s, bias " << o->bias << "\n"
+         << "heave RMS            " << r.signal_rms_m << " m\n"
+         << "causal limit         " << r.causal_rms_m << " m (" << 100.0 * r.causal_rms_m / hs << " % of Hs)\n"
+         << "delayed by " << o->delay << " s" << std::string(o->delay < 10 ? 6 : 5, ' ') << r.delayed_rms_m << " m\n"
+         << "non-causal bound     " << r.noncausal_rms_m << " m\n";
+    if (r.fir_checked)
+      text << "check: FIR Wiener, " << o->taps << " taps at " << o->fir_rate << " Hz, bias " << o->bias << ": " << r.fir_rms_m
+           << " m (" << std::showpos << 100.0 * r.fir_rel_diff << std::noshowpos << " %)\n";
+    emit(o->json ? j.dump(2) + "\n" : text.str(), o->out);
+    return 0;
+  };
+  return {app, run};
+}
+
+}  // namespace heavekit::cli

@@ -1,0 +1,189 @@
+#include "limit/wiener.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <complex>
+#include <sstream>
+#include <stdexcept>
+#include <unsupported/Eigen/FFT>
+#include <vector>
+
+namespace heavekit::limit {
+
+const char* to_string(Bias b) {
+  switch (b) {
+    case Bias::none: return "none";
+    case Bias::constant: return "constant";
+    case Bias::ramp: return "ramp";
+  }
+  return "unknown";
+}
+
+Bias bias_from_string(const std::string& name) {
+  for (Bias b : {Bias::none, Bias::constant, Bias::ramp})
+    if (name == to_string(b)) return b;
+  throw std::invalid_argument("unknown bias '" + name + "' (expected none, constant or ramp)");
+}
+
+std::string LimitOptions::validate() const {
+  std::ostringstream m;
+  const double dt = M_PI / omega_max_rad_s;
+  if (!heave_density) m << "heave_density must be set";
+  else if (!(band_low_rad_s > 0 && band_high_rad_s > band_low_rad_s && std::isfinite(band_high_rad_s)))
+    m << "band must satisfy 0 < low < high, got " << band_low_rad_s << "," << band_high_rad_s;
+  else if (!(omega_max_rad_s >= 2 * band_high_rad_s && std::isfinite(omega_max_rad_s)))
+    m << "omega_max_rad_s must be at least twice the band's top " << band_high_rad_s << ", got " << omega_max_rad_s;
+  else if (!(sigma2 > 0 && std::isfinite(sigma2))) m << "sigma2 must be finite and > 0, got " << sigma2;
+  else if (!(delay_s >= 0 && std::isfinite(delay_s))) m << "delay_s must be finite and >= 0, got " << delay_s;
+  else if (log2_points < 12 || log2_points > 24) m << "log2_points must be in [12, 24], got " << log2_points;
+  else if (fir_check && (fir_taps < 16 || fir_taps > 20000)) m << "fir_taps must be in [16, 20000], got " << fir_taps;
+  else if (fir_check && !(fir_rate_hz > 0 && std::abs(std::round(1.0 / (fir_rate_hz * dt)) * fir_rate_hz * dt - 1.0) < 1e-9))
+    m << "fir_rate_hz " << fir_rate_hz << " must divide the grid rate " << 1.0 / dt << " Hz";
+  else if (fir_check && !(M_PI * fir_rate_hz > band_high_rad_s))
+    m << "fir_rate_hz " << fir_rate_hz << " puts the Nyquist frequency below the band's top " << band_high_rad_s;
+  return m.str();
+}
+
+namespace {
+
+using cvec = std::vector<std::complex<double>>;
+
+// T x = y for the symmetric positive definite Toeplitz T with first column r (Levinson).
+std::vector<double> levinson(const std::vector<double>& r, const std::vector<double>& y) {
+  const std::size_t n = r.size();
+  std::vector<double> f{1.0 / r[0]}, x{y[0] / r[0]}, next(n);
+  f.reserve(n);
+  x.reserve(n);
+  for (std::size_t k = 1; k < n; ++k) {
+    double ef = 0.0, ex = 0.0;
+    for (std::size_t i = 0; i < k; ++i) {
+      ef += r[k - i] * f[i];
+      ex += r[k - i] * x[i];
+    }
+    const double d = 1.0 - ef * ef;
+    next.assign(k + 1, 0.0);
+    for (std::size_t i = 0; i <= k; ++i) {
+      const double fi = i < k ? f[i] : 0.0, bi = i > 0 ? f[k - i] : 0.0;  // [f; 0] and [0; reverse f]
+      next[i] = (fi - ef * bi) / d;
+    }
+    f.assign(next.begin(), next.begin() + static_cast<long>(k + 1));
+    x.push_back(0.0);
+    for (std::size_t i = 0; i <= k; ++i) x[i] += (y[k] - ex) * f[k - i];
+  }
+  return x;
+}
+
+double quadratic_error(const std::vector<double>& r_aa, const std::vector<double>& r_pa, double r_p0,
+                       const std::vector<double>& h) {
+  const std::size_t n = h.size();
+  double quad = 0.0, lin = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double row = 0.0;
+    for (std::size_t j = 0; j < n; ++j) row += r_aa[i > j ? i - j : j - i] * h[j];
+    quad += h[i] * row;
+    lin += h[i] * r_pa[i];
+  }
+  return r_p0 - 2.0 * lin + quad;
+}
+
+}  // namespace
+
+LimitResult causal_limit(const LimitOptions& o) {
+  if (const std::string m = o.validate(); !m.empty()) throw std::invalid_argument(m);
+  const std::size_t N = std::size_t(1) << o.log2_points;
+  const double dw = 2.0 * o.omega_max_rad_s / static_cast<double>(N), dt = M_PI / o.omega_max_rad_s;
+  const double to_time = static_cast<double>(N) * dw / (2.0 * M_PI);  // ifft → (1/2π)∫ · e^{iωt} dω
+  std::vector<double> omega(N), phi_p(N), phi_aa(N);
+  for (std::size_t j = 0; j < N; ++j) {
+    omega[j] = (j < N / 2 ? static_cast<double>(j) : static_cast<double>(j) - static_cast<double>(N)) * dw;
+    const double w = std::abs(omega[j]);
+    phi_p[j] = (w >= o.band_low_rad_s && w <= o.band_high_rad_s) ? M_PI * o.heave_density(w) : 0.0;
+    phi_aa[j] = std::pow(omega[j], 4) * phi_p[j] + o.sigma2;
+  }
+  LimitResult r;
+  double total = 0.0, noncausal = 0.0;
+  for (std::size_t j = 0; j < N; ++j) {
+    total += phi_p[j] * dw / (2.0 * M_PI);
+    noncausal += phi_p[j] * o.sigma2 / phi_aa[j] * dw / (2.0 * M_PI);
+  }
+  // The minimum-phase factor by the folded cepstrum.
+  Eigen::FFT<double> fft;
+  cvec half_log(N), cepstrum, log_psi;
+  for (std::size_t j = 0; j < N; ++j) half_log[j] = 0.5 * std::log(phi_aa[j]);
+  fft.inv(cepstrum, half_log);
+  for (std::size_t k = 1; k < N; ++k) cepstrum[k] *= k < N / 2 ? 2.0 : (k == N / 2 ? 1.0 : 0.0);
+  fft.fwd(log_psi, cepstrum);
+  cvec G(N), g;
+  double energy_freq = 0.0;
+  for (std::size_t j = 0; j < N; ++j) {
+    G[j] = -omega[j] * omega[j] * phi_p[j] / std::conj(std::exp(log_psi[j]));
+    energy_freq += std::norm(G[j]) * dw / (2.0 * M_PI);
+  }
+  fft.inv(g, G);
+  double causal = 0.0, delayed = 0.0, energy_time = 0.0;
+  for (std::size_t k = 0; k < N; ++k) {
+    const double t = (k < N / 2 ? static_cast<double>(k) : static_cast<double>(k) - static_cast<double>(N)) * dt;
+    const double e = std::norm(g[k] * to_time) * dt;
+    energy_time += e;
+    if (t >= 0.0) causal += e;
+    if (t >= -o.delay_s - 1e-12) delayed += e;
+  }
+  r.signal_rms_m = std::sqrt(total);
+  r.causal_rms_m = std::sqrt(std::max(total - causal, 0.0));
+  r.delayed_rms_m = std::sqrt(std::max(total - delayed, 0.0));
+  r.noncausal_rms_m = std::sqrt(noncausal);
+  r.parseval_rel_error = std::abs(energy_time - energy_freq) / energy_freq;
+  if (!o.fir_check) return r;
+
+  // The FIR check: correlations from the same grid, sampled every 1/fir_rate_hz.
+  const auto stride = static_cast<std::size_t>(std::llround(1.0 / (o.fir_rate_hz * dt)));
+  const auto n = static_cast<std::size_t>(o.fir_taps);
+  if (n * stride >= N / 2) throw std::invalid_argument("fir_taps: the filter is longer than half the grid's time span");
+  cvec spectrum(N), corr_p, corr_pa, corr_aa;
+  for (std::size_t j = 0; j < N; ++j) spectrum[j] = phi_p[j];
+  fft.inv(corr_p, spectrum);
+  for (std::size_t j = 0; j < N; ++j) spectrum[j] = -omega[j] * omega[j] * phi_p[j];
+  fft.inv(corr_pa, spectrum);
+  for (std::size_t j = 0; j < N; ++j) spectrum[j] = std::pow(omega[j], 4) * phi_p[j];
+  fft.inv(corr_aa, spectrum);
+  std::vector<double> r_aa(n), r_pa(n);
+  for (std::size_t m = 0; m < n; ++m) {
+    r_aa[m] = corr_aa[m * stride].real() * to_time;
+    r_pa[m] = corr_pa[m * stride].real() * to_time;
+  }
+  r_aa[0] += o.sigma2 * o.fir_rate_hz;  // white noise: per-sample variance σn²·fs
+  const double r_p0 = corr_p[0].real() * to_time;
+  std::vector<double> h = levinson(r_aa, r_pa);
+  r.fir_unconstrained_rms_m = std::sqrt(std::max(quadratic_error(r_aa, r_pa, r_p0, h), 0.0));
+  const int constraints = o.bias == Bias::none ? 0 : (o.bias == Bias::constant ? 1 : 2);
+  if (constraints > 0) {
+    // h = h_r − T⁻¹C (Cᵀ T⁻¹ C)⁻¹ Cᵀ h_r: the nearest filter (in T's metric) with Cᵀh = 0.
+    std::vector<std::vector<double>> tc;
+    Eigen::MatrixXd ctc(constraints, constraints);
+    Eigen::VectorXd cth(constraints);
+    std::vector<std::vector<double>> c(static_cast<std::size_t>(constraints), std::vector<double>(n));
+    for (std::size_t m = 0; m < n; ++m) {
+      c[0][m] = 1.0;
+      if (constraints > 1) c[1][m] = static_cast<double>(m);
+    }
+    for (int a = 0; a < constraints; ++a) tc.push_back(levinson(r_aa, c[static_cast<std::size_t>(a)]));
+    for (int a = 0; a < constraints; ++a) {
+      cth(a) = 0.0;
+      for (std::size_t m = 0; m < n; ++m) cth(a) += c[static_cast<std::size_t>(a)][m] * h[m];
+      for (int b = 0; b < constraints; ++b) {
+        double s = 0.0;
+        for (std::size_t m = 0; m < n; ++m) s += c[static_cast<std::size_t>(a)][m] * tc[static_cast<std::size_t>(b)][m];
+        ctc(a, b) = s;
+      }
+    }
+    const Eigen::VectorXd lambda = ctc.ldlt().solve(cth);
+    for (std::size_t m = 0; m < n; ++m)
+      for (int b = 0; b < constraints; ++b) h[m] -= lambda(b) * tc[static_cast<std::size_t>(b)][m];
+  }
+  r.fir_rms_m = std::sqrt(std::max(quadratic_error(r_aa, r_pa, r_p0, h), 0.0));
+  r.fir_rel_diff = (r.fir_rms_m - r.causal_rms_m) / r.causal_rms_m;
+  r.fir_checked = true;
+  return r;
+}
+
+}  // namespace heavekit::limit
