@@ -12,7 +12,7 @@ TEST_CASE("version and help on every subcommand exit 0") {
   const auto version = run_cli("--version");
   CHECK(version.exit_code == 0);
   CHECK_THAT(version.out, Catch::StartsWith("heavekit "));
-  for (const char* sub : {"", "variance", "response", "verify", "optimize", "sweep", "merge", "lookup", "simulate", "replay"}) {
+  for (const char* sub : {"", "variance", "response", "verify", "optimize", "sweep", "merge", "lookup", "simulate", "replay", "limit"}) {
     INFO(sub);
     const auto r = run_cli(std::string(sub) + " --help");
     CHECK(r.exit_code == 0);
@@ -177,4 +177,18 @@ TEST_CASE("response --tune-at designs the phase corrections by (19), (20) and (2
   CHECK(zd["rel_error"][0].get<double>() ==
         Approx(wc * wc * std::abs(4 * wp * wp - wc * wc) / (std::pow(wc, 4) + std::pow(wp, 4))).epsilon(1e-9));
   CHECK(run_cli("response --filter lead-lag --omega-c 0.08 --tune-at 0.05").exit_code == 2);
+}
+
+TEST_CASE("limit --json prints the causal, delayed and non-causal errors, and the check") {
+  const auto r = run_cli("limit --hs 6 --omega-p 0.63 --band 0.2,3 --sigma2 1e-4 --delay 2 --fir-taps 1000 --fir-rate 4 --json");
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["causal_rms_m"].get<double>() == Approx(0.1028).epsilon(0.01));
+  CHECK(j["delayed_rms_m"].get<double>() < j["causal_rms_m"].get<double>());
+  CHECK(j["noncausal_rms_m"].get<double>() < j["delayed_rms_m"].get<double>());
+  CHECK(std::abs(j["fir_check"]["rel_diff"].get<double>()) < 0.01);
+  CHECK(j["delay_s"] == 2.0);
+  const auto text = run_cli("limit --tp 10 --hs 4 --noise-density 60 --no-check");
+  CHECK(text.exit_code == 0);
+  CHECK_THAT(text.out, Catch::Contains("causal limit"));
 }

@@ -44,7 +44,7 @@ std::vector<std::string> figure_links(const std::string& text) {
 TEST_CASE("every long option of every subcommand's --help is in the README") {
   const std::string readme = slurp(source + "/README.md");
   REQUIRE_FALSE(readme.empty());
-  for (const char* sub : {"variance", "response", "verify", "optimize", "sweep", "merge", "lookup", "simulate", "replay"}) {
+  for (const char* sub : {"variance", "response", "verify", "optimize", "sweep", "merge", "lookup", "simulate", "replay", "limit"}) {
     const auto help = run_cli(std::string(sub) + " --help");
     REQUIRE(help.exit_code == 0);
     const std::set<std::string> options = long_options(help.out);

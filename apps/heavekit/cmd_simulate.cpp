@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "core/units.h"
 #include "evaluation_cli.h"
+#include "limit/wiener.h"
 #include "sim/report.h"
 #include "sim/scenario.h"
 
@@ -16,7 +17,7 @@ namespace {
 
 struct SimulateOptions {
   std::string scenario = "paper-table1";
-  bool list = false;
+  bool list = false, no_limit = false;
   std::optional<double> hs, tp, omega_p, gamma, swell_hs, swell_tp, swell_gamma;
   std::string vessel;
   std::optional<double> vessel_period, vessel_damping;
@@ -79,6 +80,7 @@ Command add_simulate_command(CLI::App& root) {
   app->add_option("--scenario", o->scenario, "named scenario to start from (--list-scenarios); options below override it")
       ->capture_default_str();
   app->add_flag("--list-scenarios", o->list, "print the named scenarios and exit");
+  app->add_flag("--no-limit", o->no_limit, "skip the causal limit (about 0.5 s) and the scores against it");
   app->add_option("--hs", o->hs, "significant wave height of the (first) wave system [m]")->check(finite_in(0, 30));
   app->add_option("--tp", o->tp, "peak period [s]")->check(finite_in(1.3, 40));
   app->add_option("--omega-p", o->omega_p, "peak frequency [rad/s]")->check(finite_in(0.15, 5));
@@ -138,6 +140,19 @@ Command add_simulate_command(CLI::App& root) {
         if (!f[key].is_null()) f[std::string(key).substr(0, std::string(key).size() - 2) + "_pct_of_hs"] = 100.0 * f[key].get<double>() / hs;
     }
     if (s.name == "paper-table1") report["paper_table1"] = sim::paper_table1();
+    if (!o->no_limit) {
+      // Scores against the best causal linear estimator for this sea and sensor (limit/wiener.h).
+      const limit::LimitResult lim = limit::causal_limit(sim::limit_options(s));
+      report["causal_limit"] = {{"causal_rms_m", lim.causal_rms_m},
+                                {"noncausal_rms_m", lim.noncausal_rms_m},
+                                {"sea", s.changes.empty() ? "the scenario's sea" : "the sea after the last change"},
+                                {"assumes", "the heave spectrum, σn² and an unknown constant bias; not the bias walk, "
+                                            "scale error or quantization"}};
+      for (auto& [name, f] : report["filters"].items()) {
+        (void)name;
+        if (!f["rms_m"].is_null()) f["rms_over_causal_limit"] = f["rms_m"].get<double>() / lim.causal_rms_m;
+      }
+    }
     report["run"]["synthesis_s"] = synthesis_s;
     report["run"]["filters_s"] = filters_s;
     report["run"]["simulated_seconds_per_second"] = s.duration_s / (synthesis_s + filters_s);

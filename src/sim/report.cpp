@@ -150,6 +150,16 @@ std::string report_text(const nlohmann::json& r) {
           << num(r["filters"][name]["offline_yardstick_rms_m"], "%.4f") << " m; " << name << " at "
           << num(r["filters"][name]["rms_pct_of_offline_yardstick"], "%.0f") << " % of it\n";
   }
+  if (r.contains("causal_limit")) {
+    out << "causal limit (Wiener-Kolmogorov; " << r["causal_limit"]["sea"].get<std::string>() << ", its σn², a constant bias): "
+        << num(r["causal_limit"]["causal_rms_m"], "%.4f") << " m; RMS as a multiple of it:";
+    for (Family family : all_families) {
+      const std::string name = json_name(family);
+      if (r.at("filters").contains(name) && r["filters"][name].contains("rms_over_causal_limit"))
+        out << " " << name << " " << num(r["filters"][name]["rms_over_causal_limit"], "%.1f");
+    }
+    out << "\n";
+  }
   if (r.contains("truth"))
     out << "truth: wp " << num(r["truth"]["omega_p_rad_s"], "%.3f") << " rad/s, Ap " << num(r["truth"]["amplitude_m"], "%.3f")
         << " m\n";

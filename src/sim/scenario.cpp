@@ -204,6 +204,21 @@ design::SpectralSea spectral_sea(const Scenario& s, double drift_m2_s5) {
   return out;
 }
 
+limit::LimitOptions limit_options(const Scenario& s) {
+  limit::LimitOptions o;
+  const sea::SeaSpectrum sp = s.changes.empty() ? s.sea : s.changes.back().to;
+  const VesselResponse vessel = s.vessel;
+  o.heave_density = [sp, vessel](double w) { return sp.density(w) * std::norm(vessel.at(w)); };
+  o.band_low_rad_s = s.band_low_rad_s();
+  o.band_high_rad_s = s.band_high_rad_s();
+  o.omega_max_rad_s = std::max(16.0 * M_PI, std::ceil(2.0 * o.band_high_rad_s / (16.0 * M_PI)) * 16.0 * M_PI);
+  o.sigma2 = std::max(s.imu.sigma2_m2_s3, 1e-14);
+  o.bias = limit::Bias::constant;
+  o.fir_check = false;
+  o.log2_points = 20;
+  return o;
+}
+
 namespace {
 
 std::vector<sea::WaveComponent> components_of(const Scenario& s, const sea::SeaSpectrum& sp, std::uint64_t seed) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "design/spectral_cost.h"
+#include "limit/wiener.h"
 #include "sea/spectra.h"
 #include "sea/synthesis.h"
 #include "sim/imu.h"
@@ -55,6 +56,10 @@ HeaveTruth heave_truth(const sea::SeaSpectrum& s, const VesselResponse& vessel, 
 // The scenario's first sea as the spectral cost sees it: heave spectrum S(ω)|RAO|² over the
 // synthesis band, the IMU's σn², and the drift intensity the design assumes.
 design::SpectralSea spectral_sea(const Scenario& s, double drift_m2_s5);
+
+// The causal limit's inputs for the scenario's last sea (after any change): its heave
+// spectrum over the synthesis band, the IMU's σn², a constant bias to reject; no FIR check.
+limit::LimitOptions limit_options(const Scenario& s);
 
 // The true heave (and derivatives) and the IMU's samples of it.
 struct Trial {
