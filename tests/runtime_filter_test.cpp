@@ -5,6 +5,7 @@
 
 #include "../tables/heave_tables.hpp"
 #include "filters/families.h"
+#include "heavekit/runtime/adaptive_heave_filter.h"
 #include "heavekit/runtime/design_table.h"
 #include "heavekit/runtime/discrete_filter.h"
 #include "heavekit/runtime/fft.h"
@@ -160,10 +161,12 @@ TEST_CASE("invalid designs give invalid coefficients, never NaN state") {
 }
 
 
-TEST_CASE("interpolated designs from the committed tables are stable in every cell, for every family") {
+TEST_CASE("interpolated designs from the committed tables are stable in every cell, for every family and variant") {
   const runtime::DesignTableView view = runtime::view_of<heavekit::tables::Table>();
+  REQUIRE(view.has_spectral());
   const auto& ax = view.grid.axes;
   int checked = 0;
+  for (bool spectral : {false, true})
   for (std::size_t i = 0; i + 1 < ax[0].count; i += 2)
     for (std::size_t j = 0; j + 1 < ax[1].count; j += 2)
       for (std::size_t k = 0; k + 1 < ax[2].count; k += 2) {
@@ -173,7 +176,7 @@ TEST_CASE("interpolated designs from the committed tables are stable in every ce
         const double s2 = std::sqrt(ax[2].values[k] * ax[2].values[k + 1]);
         for (FilterFamily f : {FilterFamily::standard, FilterFamily::lead_lag, FilterFamily::zero_displacement,
                                FilterFamily::pole_zero}) {
-          const auto looked_up = runtime::lookup_design(view, f, wp, amp, s2);
+          const auto looked_up = runtime::lookup_design(view, f, wp, amp, s2, spectral);
           REQUIRE(looked_up.status == runtime::lookup_ok);
           const auto& d = looked_up.design;
           TransferFunction h;
@@ -185,13 +188,31 @@ TEST_CASE("interpolated designs from the committed tables are stable in every ce
               h = transfer_function(PoleZeroFilter{d.omega_c_rad_s, d.gain, d.zero_rad_s, d.pole_rad_s});
               break;
           }
-          INFO("cell " << i << "," << j << "," << k << " family " << static_cast<int>(f));
+          INFO("cell " << i << "," << j << "," << k << " family " << static_cast<int>(f) << " spectral " << spectral);
           CHECK(h.stability() == Stability::stable);
           CHECK(runtime::make_coefficients(d, 0.01, wp).valid);
           ++checked;
         }
       }
-  CHECK(checked > 300);
+  CHECK(checked > 600);
+}
+
+TEST_CASE("a table without the spectral variants gives the (31) design and says so") {
+  runtime::DesignTableView view = runtime::view_of<heavekit::tables::Table>();
+  const auto with = runtime::lookup_design(view, FilterFamily::pole_zero, 0.63, 2.0, 1e-5, true);
+  const auto paper = runtime::lookup_design(view, FilterFamily::pole_zero, 0.63, 2.0, 1e-5, false);
+  CHECK(with.status == runtime::lookup_ok);
+  CHECK(with.design.omega_c_rad_s != paper.design.omega_c_rad_s);
+  view.spectral[9] = nullptr;
+  const auto without = runtime::lookup_design(view, FilterFamily::pole_zero, 0.63, 2.0, 1e-5, true);
+  CHECK(without.status == runtime::spectral_unavailable);
+  CHECK(without.design.omega_c_rad_s == paper.design.omega_c_rad_s);
+  runtime::AdaptiveOptions<double> o;
+  o.spectral = true;
+  runtime::AdaptiveHeaveFilter<double, 256> filter(view, o);
+  const auto out = filter.step(9.80665);
+  CHECK((out.status & runtime::heave_design_refused) != 0);
+  CHECK((out.status & runtime::heave_out_of_table) == 0);
 }
 
 namespace {

@@ -343,3 +343,22 @@ TEST_CASE("realistic-fog: a navigation-grade IMU; every correction beats the sta
   for (Family f : {Family::lead_lag, Family::zero_displacement, Family::pole_zero}) CHECK(r.of(f).rms_m < r.of(Family::standard).rms_m);
   CHECK(r.of(Family::pole_zero).within_spec_share >= 0.99);
 }
+
+TEST_CASE("constant-bias: the adaptive spectral pole-zero variant is within 3× the causal limit, and beats the (31) design") {
+  auto r = run_scenario("constant-bias");
+  sim::RunOptions o;
+  o.sigma2_m2_s3 = r.scenario.imu.sigma2_m2_s3;
+  o.families = {};
+  o.spectral_families = {Family::pole_zero};
+  const auto runs = sim::run_filters(json_tables().view(), r.trial.accelerometer_m_s2, r.scenario.sample_rate_hz, o);
+  REQUIRE(runs.size() == 1);
+  CHECK(runs[0].name() == "spectral_pole_zero");
+  const sim::Score s = sim::score(runs[0], r.trial.truth.heave_m, r.scenario.sample_rate_hz);
+  const double limit = limit::causal_limit(sim::limit_options(r.scenario)).causal_rms_m;
+  WARN("constant-bias: causal limit " << limit << " m; spectral pole-zero " << s.rms_m << " m (" << s.rms_m / limit
+                                      << "×), (31) pole-zero " << r.of(Family::pole_zero).rms_m / limit << "×");
+  CHECK(limit == Approx(0.0196).epsilon(0.01));
+  CHECK(s.settled);
+  CHECK(s.rms_m <= 3.0 * limit);
+  CHECK(s.rms_m < r.of(Family::pole_zero).rms_m);
+}

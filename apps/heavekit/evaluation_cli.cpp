@@ -29,7 +29,7 @@ CLI::Validator finite_in(double lo, double hi) {
 }
 
 void EvaluationCli::add_to(CLI::App& app, const std::string& series_flag) {
-  app.add_option("--filters", filters, "comma-separated families: standard, lead-lag, zero-displacement, pole-zero")
+  app.add_option("--filters", filters, "comma-separated families: standard, lead-lag, zero-displacement, pole-zero, and each with spectral- (spectral-pole-zero: the variant for the spectrum-weighted error)")
       ->capture_default_str();
   auto* fixed_flag = app.add_flag("--fixed", fixed, "fixed designs at the nominal sea state (no adaptation)");
   app.add_flag("--adaptive", "adapt the designs to the estimated sea state (the default)")->excludes(fixed_flag);
@@ -58,10 +58,12 @@ sim::RunOptions EvaluationCli::run_options() const {
   sim::RunOptions o;
   o.families.clear();
   for (const std::string& name : split_comma_list(filters, "--filters")) {
-    const Family f = family_from_cli_name(name);
-    for (Family g : o.families)
+    const bool spectral = name.rfind("spectral-", 0) == 0;
+    const Family f = family_from_cli_name(spectral ? name.substr(9) : name);
+    std::vector<Family>& list = spectral ? o.spectral_families : o.families;
+    for (Family g : list)
       if (g == f) throw std::invalid_argument("--filters names '" + name + "' twice");
-    o.families.push_back(f);
+    list.push_back(f);
   }
   o.adaptive = !fixed;
   o.estimator_window = estimator_window;
@@ -88,7 +90,7 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
       if (!scores[i].settled) continue;
       const auto begin = static_cast<std::size_t>(std::llround(scores[i].settling_time_s * rate));
       const double yard = sim::rms_difference(yardstick, reference, begin, std::min(yardstick.size(), reference.size()));
-      nlohmann::json& f = report["filters"][json_name(runs[i].family)];
+      nlohmann::json& f = report["filters"][runs[i].name()];
       f["offline_yardstick_rms_m"] = yard;
       f["rms_pct_of_offline_yardstick"] = 100.0 * scores[i].rms_m / yard;
     }

@@ -42,6 +42,12 @@ nlohmann::json to_json(const design::PointDesign& p) {
   for (const design::Design* d : {&p.standard, &p.lead_lag, &p.zero_displacement, &p.pole_zero})
     j["families"][json_name(d->family)] = to_json(*d);
   j["families"]["lead_lag"]["R"] = p.lead_lag_R;
+  if (p.has_spectral)
+    for (const design::Design* d : {&p.spectral_standard, &p.spectral_lead_lag, &p.spectral_zero_displacement, &p.spectral_pole_zero}) {
+      nlohmann::json f = to_json(*d);
+      f["spectral_rms_m"] = number(d->spectral_rms_m);
+      j["families"][std::string("spectral_") + json_name(d->family)] = f;
+    }
   j["solver"] = {{"status", p.solve.status},
                  {"evaluations", p.solve.evaluations},
                  {"local_solves", p.solve.local_solves},

@@ -14,6 +14,8 @@ runtime::DesignTableView LoadedTables::view() const {
                                 &v.pole_zero_omega_c_rad_s, &v.pole_zero_gain, &v.pole_zero_zero_rad_s,
                                 &v.pole_zero_pole_rad_s};
   for (int i = 0; i < 10; ++i) *targets[i] = columns[i].data();
+  if (!spectral_columns[0].empty())
+    for (int i = 0; i < 10; ++i) v.spectral[i] = spectral_columns[i].data();
   return v;
 }
 
@@ -34,8 +36,15 @@ LoadedTables load_tables(const std::string& text, const std::string& name) {
         {"lead_lag", "w"},             {"zero_displacement", "omega_c_rad_s"}, {"zero_displacement", "a"},
         {"pole_zero", "omega_c_rad_s"}, {"pole_zero", "gain"},         {"pole_zero", "zero"},
         {"pole_zero", "pole"}};
-    for (const auto& point : j.at("points"))
-      for (int i = 0; i < 10; ++i) t.columns[i].push_back(point.at("families").at(fields[i].first).at(fields[i].second).get<double>());
+    for (const auto& point : j.at("points")) {
+      const auto& families = point.at("families");
+      for (int i = 0; i < 10; ++i) t.columns[i].push_back(families.at(fields[i].first).at(fields[i].second).get<double>());
+      if (families.contains("spectral_pole_zero"))
+        for (int i = 0; i < 10; ++i)
+          t.spectral_columns[i].push_back(families.at(std::string("spectral_") + fields[i].first).at(fields[i].second).get<double>());
+    }
+    if (!t.spectral_columns[0].empty() && t.spectral_columns[0].size() != t.columns[0].size())
+      throw std::invalid_argument(name + ": the spectral variants are missing at some points");
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(name + ": not a heavekit table file: " + e.what());
   }

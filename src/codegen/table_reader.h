@@ -15,6 +15,7 @@ struct LoadedTables {
   double zeta = 0.70710678118654752;
   double drift_m2_s5 = 0.0;  // q = qb + Δb²/T the designs assume (laws/drift.h)
   std::vector<double> columns[10];  // in DesignTableView's order
+  std::vector<double> spectral_columns[10];  // the spectral variants, empty when the file has none
   runtime::DesignTableView view() const;
 };
 

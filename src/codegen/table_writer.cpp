@@ -90,6 +90,16 @@ std::string table_header(const sweep::SweepConfig& c, const sweep::SweepResult& 
   array(out, "pole_zero_gain", col([](const design::PointDesign& p) { return p.pole_zero.gain; }), "pole-zero gain K");
   array(out, "pole_zero_zero_rad_s", col([](const design::PointDesign& p) { return p.pole_zero.zero_rad_s; }), "pole-zero zero z [rad/s]");
   array(out, "pole_zero_pole_rad_s", col([](const design::PointDesign& p) { return p.pole_zero.pole_rad_s; }), "pole-zero pole p [rad/s]");
+  array(out, "spectral_standard_omega_c_rad_s", col([](const design::PointDesign& p) { return p.spectral_standard.omega_c_rad_s; }), "spectral variants (spectral_cost.h), JONSWAP γ of lead_lag.jonswap_gamma: standard cutoff");
+  array(out, "spectral_lead_lag_omega_c_rad_s", col([](const design::PointDesign& p) { return p.spectral_lead_lag.omega_c_rad_s; }), "spectral lead-lag cutoff");
+  array(out, "spectral_lead_lag_v", col([](const design::PointDesign& p) { return p.spectral_lead_lag.v; }), "spectral lead-lag v by (19)");
+  array(out, "spectral_lead_lag_w_rad_s", col([](const design::PointDesign& p) { return p.spectral_lead_lag.w_rad_s; }), "spectral lead-lag w by (20) [rad/s]");
+  array(out, "spectral_zero_displacement_omega_c_rad_s", col([](const design::PointDesign& p) { return p.spectral_zero_displacement.omega_c_rad_s; }), "spectral zero-displacement cutoff");
+  array(out, "spectral_zero_displacement_a_rad_s", col([](const design::PointDesign& p) { return p.spectral_zero_displacement.a_rad_s; }), "spectral zero-displacement a by (25) [rad/s]");
+  array(out, "spectral_pole_zero_omega_c_rad_s", col([](const design::PointDesign& p) { return p.spectral_pole_zero.omega_c_rad_s; }), "spectral pole-zero: cutoff");
+  array(out, "spectral_pole_zero_gain", col([](const design::PointDesign& p) { return p.spectral_pole_zero.gain; }), "spectral pole-zero gain K");
+  array(out, "spectral_pole_zero_zero_rad_s", col([](const design::PointDesign& p) { return p.spectral_pole_zero.zero_rad_s; }), "spectral pole-zero zero z [rad/s]");
+  array(out, "spectral_pole_zero_pole_rad_s", col([](const design::PointDesign& p) { return p.spectral_pole_zero.pole_rad_s; }), "spectral pole-zero pole p [rad/s]");
   for (auto [name, pick] : {std::pair{"standard_J", &design::PointDesign::standard}, {"lead_lag_J", &design::PointDesign::lead_lag},
                             {"zero_displacement_J", &design::PointDesign::zero_displacement}, {"pole_zero_J", &design::PointDesign::pole_zero}}) {
     std::vector<double> values;
@@ -103,7 +113,10 @@ std::string table_header(const sweep::SweepConfig& c, const sweep::SweepResult& 
   for (const char* n : {"omega_p_rad_s", "amplitude_m", "sigma2_m2_s3", "standard_omega_c_rad_s", "lead_lag_omega_c_rad_s",
                         "lead_lag_v", "lead_lag_w_rad_s", "zero_displacement_omega_c_rad_s", "zero_displacement_a_rad_s",
                         "pole_zero_omega_c_rad_s", "pole_zero_gain", "pole_zero_zero_rad_s", "pole_zero_pole_rad_s",
-                        "standard_J", "lead_lag_J", "zero_displacement_J", "pole_zero_J"})
+                        "spectral_standard_omega_c_rad_s", "spectral_lead_lag_omega_c_rad_s", "spectral_lead_lag_v",
+                        "spectral_lead_lag_w_rad_s", "spectral_zero_displacement_omega_c_rad_s", "spectral_zero_displacement_a_rad_s",
+                        "spectral_pole_zero_omega_c_rad_s", "spectral_pole_zero_gain", "spectral_pole_zero_zero_rad_s",
+                        "spectral_pole_zero_pole_rad_s", "standard_J", "lead_lag_J", "zero_displacement_J", "pole_zero_J"})
     out << "  static constexpr const auto& " << n << " = tables::" << n << ";\n";
   out << "};\n\n";
   out << "}  // namespace heavekit::tables\n";
@@ -181,6 +194,11 @@ std::string shard_json(const sweep::SweepConfig& c, const sweep::SweepResult& r,
                          {"evaluations", p.design.solve.evaluations},
                          {"local_solves", p.design.solve.local_solves},
                          {"min_constraint_margin", p.design.solve.min_constraint_margin}};
+    if (p.design.has_spectral)
+      point["spectral"] = {{"variables", p.design.spectral_solve.variables},
+                           {"status", p.design.spectral_solve.status},
+                           {"evaluations", p.design.spectral_solve.evaluations},
+                           {"local_solves", p.design.spectral_solve.local_solves}};
     if (p.ipopt_rel_diff) point["ipopt"] = {*p.ipopt_rel_diff, p.ipopt_status};
     j["points"].push_back(point);
   }
@@ -209,7 +227,16 @@ void read_shard(const sweep::SweepConfig& c, const std::string& text, const std:
       solve.min_constraint_margin = point.at("min_constraint_margin").is_null() ? INFINITY : point.at("min_constraint_margin").get<double>();
       const std::size_t k = index % s2.size(), jj = (index / s2.size()) % amp.size(), i = index / (s2.size() * amp.size());
       auto& record = r.points[index];
-      record.design = sweep::rebuild_point(c, {wp[i], amp[jj], s2[k], c.design.sensor.intensity_m2_s5()}, solve);
+      std::optional<design::SolveReport> spectral;
+      if (point.contains("spectral")) {
+        spectral.emplace();
+        spectral->variables = point.at("spectral").at("variables").get<design::PoleZeroVariables>();
+        spectral->status = point.at("spectral").at("status").get<std::string>();
+        spectral->evaluations = point.at("spectral").at("evaluations").get<int>();
+        spectral->local_solves = point.at("spectral").at("local_solves").get<int>();
+      }
+      record.design = sweep::rebuild_point(c, {wp[i], amp[jj], s2[k], c.design.sensor.intensity_m2_s5()}, solve, nullptr,
+                                           spectral ? &*spectral : nullptr);
       record.computed = true;
       if (point.contains("ipopt")) {
         record.ipopt_rel_diff = point["ipopt"][0].get<double>();

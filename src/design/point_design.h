@@ -19,6 +19,7 @@ struct Design {
   std::array<double, 3> errors{};  // e(ωp), e(ω_2), e(ω_3)
   double noise_std_m = 0.0;
   double drift_std_m = 0.0;  // √ of the drift term σb² (cost.h)
+  double spectral_rms_m = 0.0;  // √E of spectral_cost.h, for the spectral variants (0: not computed)
   double variance_check_rel_diff = 0.0;  // Åström against Lyapunov
   double settling_time_s = 0.0;          // 2 % settling of the bias-step response
   bool stable = true;
@@ -42,6 +43,11 @@ struct PointDesign {
   SeaState sea;
   Design standard, lead_lag, zero_displacement, pole_zero;
   SolveReport solve;
+  // The same families re-optimized for the spectrum-weighted error (spectral_cost.h), when
+  // the sweep computes them.
+  bool has_spectral = false;
+  Design spectral_standard, spectral_lead_lag, spectral_zero_displacement, spectral_pole_zero;
+  SolveReport spectral_solve;
   double lead_lag_R = 0.0;
 };
 

@@ -3,12 +3,18 @@
 #include <Eigen/Core>
 #include <boost/math/quadrature/gauss.hpp>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
+#include <boost/math/tools/minima.hpp>
 #include <cmath>
 #include <nlopt.hpp>
 #include <sstream>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "core/step_response.h"
 #include "laws/drift.h"
+#include "laws/lead_lag.h"
+#include "laws/numeric.h"
+#include "laws/zero_displacement.h"
+#include "sea/spectra.h"
 #include "variance/phillips.h"
 #include "variance/variance.h"
 
@@ -119,19 +125,12 @@ double band_gain(unsigned, const double* x, double* grad, void* data) {
 
 }  // namespace
 
-Design spectral_pole_zero_design(const SpectralSea& sea, const DesignOptions& options, SolveReport& report) {
-  if (const std::string m = sea.validate(); !m.empty()) throw std::invalid_argument("spectral sea: " + m);
-  const SpectralGrid grid = spectral_grid(sea);
+PoleZeroVariables spectral_pole_zero_from(const SpectralSea& sea, const SpectralGrid& grid, const DesignOptions& options,
+                                          const std::vector<PoleZeroVariables>& starts, SolveReport& report) {
+  PoleZeroVariables lo, hi, best_u{};
+  variable_bounds(options.constraints, lo, hi);
   double m0 = 0.0;
   for (double w : grid.weight) m0 += w;
-  const SeaState point{sea.omega_p_rad_s, std::sqrt(2.0 * m0), sea.sigma2, sea.drift_m2_s5};
-  PoleZeroVariables lo, hi;
-  variable_bounds(options.constraints, lo, hi);
-  SolveReport warm_report;
-  pole_zero_design(point, options, nullptr, warm_report);
-  std::vector<PoleZeroVariables> starts = global_starts(point, options, &warm_report.variables);
-  report = SolveReport{};
-  report.evaluations = warm_report.evaluations;
   double best = INFINITY;
   const double scale = std::max(m0 * 1e-3, 1e-300);
   for (PoleZeroVariables u : starts) {
@@ -160,13 +159,131 @@ Design spectral_pole_zero_design(const SpectralSea& sea, const DesignOptions& op
     ++report.local_solves;
     if (f < best && band_gain_constraint(x.data(), options.constraints.band_gain_min, nullptr) <= 1e-9) {
       best = f;
-      for (int i = 0; i < 4; ++i) report.variables[i] = x[static_cast<std::size_t>(i)];
+      for (int i = 0; i < 4; ++i) best_u[i] = x[static_cast<std::size_t>(i)];
       report.status = status;
     }
   }
-  Design d = pole_zero_from_variables(point, options, report.variables);
+  report.variables = best_u;
+  return best_u;
+}
+
+namespace {
+SeaState point_of(const SpectralSea& sea, const SpectralGrid& grid) {
+  double m0 = 0.0;
+  for (double w : grid.weight) m0 += w;
+  return {sea.omega_p_rad_s, std::sqrt(2.0 * m0), sea.sigma2, sea.drift_m2_s5};
+}
+}  // namespace
+
+Design spectral_pole_zero_design(const SpectralSea& sea, const DesignOptions& options, SolveReport& report) {
+  if (const std::string m = sea.validate(); !m.empty()) throw std::invalid_argument("spectral sea: " + m);
+  const SpectralGrid grid = spectral_grid(sea);
+  const SeaState point = point_of(sea, grid);
+  SolveReport warm_report;
+  pole_zero_design(point, options, nullptr, warm_report);
+  report = SolveReport{};
+  report.evaluations = warm_report.evaluations;
+  const PoleZeroVariables u =
+      spectral_pole_zero_from(sea, grid, options, global_starts(point, options, &warm_report.variables), report);
+  Design d = pole_zero_from_variables(point, options, u);
   d.note = "minimizes the spectrum-weighted error (spectral_cost.h), not (31)";
   return d;
+}
+
+SpectralSea table_point_sea(const SeaState& point, double gamma) {
+  SpectralSea sea;
+  const double hs = 2.0 * std::sqrt(2.0) * point.amplitude_m, wp = point.omega_p_rad_s;
+  sea.heave_density = [hs, wp, gamma](double w) { return sea::jonswap(w, hs, wp, gamma); };
+  sea.band_low_rad_s = 0.35 * wp;
+  sea.band_high_rad_s = 4.8 * wp;
+  sea.omega_p_rad_s = wp;
+  sea.sigma2 = point.sigma2;
+  sea.drift_m2_s5 = point.drift_m2_s5;
+  return sea;
+}
+
+SpectralGrid variant_grid(const SpectralSea& sea) { return spectral_grid(sea, 48); }
+
+SpectralDesigns spectral_designs_from(const SpectralSea& sea, const SeaState& point, const DesignOptions& options,
+                                      const PoleZeroVariables& u) {
+  const SpectralGrid grid = variant_grid(sea);
+  // Raw Phillips integrals (the designs are stable by construction; a failure gives +inf).
+  auto error_of = [&](const TransferFunction& h) -> double {
+    const std::vector<double>& num = h.numerator().coefficients();
+    const std::vector<double>& den = h.denominator().coefficients();
+    double noise = 0.0, drift = 0.0;
+    if (phillips_integral(den, num, noise) != PhillipsStatus::ok) return INFINITY;
+    if (sea.drift_m2_s5 > 0.0) {
+      if (num.empty() || num.back() != 0.0) return INFINITY;
+      const std::vector<double> integrated(num.begin(), num.end() - 1);
+      if (phillips_integral(den, integrated, drift) != PhillipsStatus::ok) return INFINITY;
+    }
+    double wave = 0.0;
+    for (std::size_t i = 0; i < grid.omega.size(); ++i)
+      wave += grid.weight[i] * std::norm(1.0 + grid.omega[i] * grid.omega[i] * h.at_frequency(grid.omega[i]));
+    return wave + sea.sigma2 * noise + sea.drift_m2_s5 * drift;
+  };
+  const double wp = sea.omega_p_rad_s, lo = options.constraints.omega_c_ratio_min * wp,
+               hi = options.constraints.omega_c_ratio_max * wp;
+  auto lead_lag_of = [&](double wc) {
+    const laws::LeadLagParameters vw = laws::lead_lag_parameters_as_printed(wc, wp);
+    return LeadLagFilter{wc, vw.v, vw.w_rad_s, options.zeta};
+  };
+  SpectralDesigns out;
+  // J (31), errors, noise and drift as for every design; the settling time (an ODE run of
+  // 40 000 samples, most of a point's cost) only for pole-zero, the variant a user would ship.
+  auto finish = [&](Design& d, bool settling) {
+    const TransferFunction h = d.transfer_function(options.zeta);
+    d.stable = h.stability() == Stability::stable;
+    d.J = cost(h, point, options.cost);
+    d.errors = errors_at_cost_frequencies(h, point, options.cost);
+    const VarianceResult noise = noise_variance(h, point.sigma2, VarianceMethod::analytic);
+    const VarianceResult drift = drift_variance(h, point.drift_m2_s5, VarianceMethod::analytic);
+    d.noise_std_m = noise.ok() ? std::sqrt(noise.value) : INFINITY;
+    d.drift_std_m = drift.ok() ? std::sqrt(drift.value) : INFINITY;
+    d.variance_check_rel_diff = NAN;
+    d.settling_time_s = settling ? settling_time_s(h) : NAN;
+    d.spectral_rms_m = std::sqrt(error_of(h));
+    d.note = "minimizes the spectrum-weighted error (spectral_cost.h)";
+  };
+  // A log scan of the cutoff's range, then Brent around the best: fewer points than
+  // laws::minimize_on_log_interval, the range being the constraints' ωc/ωp bounds.
+  auto minimize = [&](const std::function<double(double)>& f) {
+    const int n = 32;
+    const double span = std::log(hi / lo);
+    int best = 0;
+    double best_value = INFINITY;
+    for (int i = 0; i <= n; ++i)
+      if (const double v = f(lo * std::exp(span * i / n)); v < best_value) best_value = v, best = i;
+    const double a = std::log(lo) + span * std::max(best - 1, 0) / n, b = std::log(lo) + span * std::min(best + 1, n) / n;
+    return std::exp(boost::math::tools::brent_find_minima([&](double x) { return f(std::exp(x)); }, a, b, 30).first);
+  };
+  out.standard.family = Family::standard;
+  out.standard.omega_c_rad_s = minimize([&](double wc) { return error_of(transfer_function(StandardFilter{wc, options.zeta})); });
+  out.standard.zero_rad_s = out.standard.pole_rad_s = -out.standard.omega_c_rad_s;
+  finish(out.standard, false);
+  out.lead_lag.family = Family::lead_lag;
+  out.lead_lag.omega_c_rad_s = minimize([&](double wc) { return error_of(transfer_function(lead_lag_of(wc))); });
+  const LeadLagFilter ll = lead_lag_of(out.lead_lag.omega_c_rad_s);
+  out.lead_lag.v = ll.v;
+  out.lead_lag.w_rad_s = ll.w_rad_s;
+  out.lead_lag.gain = ll.v;
+  out.lead_lag.zero_rad_s = -ll.w_rad_s;
+  out.lead_lag.pole_rad_s = -ll.v * ll.w_rad_s;
+  out.lead_lag.admissible = false;  // v < 0, as for (22): outside the pole-zero bounds
+  finish(out.lead_lag, false);
+  out.zero_displacement.family = Family::zero_displacement;
+  out.zero_displacement.omega_c_rad_s = minimize(
+      [&](double wc) { return error_of(transfer_function(ZeroDisplacementFilter{wc, laws::zd_optimal_a(wc, wp), options.zeta})); });
+  out.zero_displacement.a_rad_s = laws::zd_optimal_a(out.zero_displacement.omega_c_rad_s, wp);
+  finish(out.zero_displacement, false);
+  out.pole_zero.family = Family::pole_zero;
+  out.pole_zero.omega_c_rad_s = std::exp(u[0]) * wp;
+  out.pole_zero.gain = u[1];
+  out.pole_zero.zero_rad_s = u[2] * out.pole_zero.omega_c_rad_s;
+  out.pole_zero.pole_rad_s = u[3] * out.pole_zero.omega_c_rad_s;
+  finish(out.pole_zero, true);
+  return out;
 }
 
 }  // namespace heavekit::design

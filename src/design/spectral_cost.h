@@ -42,4 +42,24 @@ SpectralGrid spectral_grid(const SpectralSea& sea, int panels = 96);
 // peak and the standard filter. Returns the design, its variables in `report`.
 Design spectral_pole_zero_design(const SpectralSea& sea, const DesignOptions& options, SolveReport& report);
 
+// The pole-zero local solves alone, from each start (clamped to the bounds); the best wins.
+PoleZeroVariables spectral_pole_zero_from(const SpectralSea& sea, const SpectralGrid& grid, const DesignOptions& options,
+                                          const std::vector<PoleZeroVariables>& starts, SolveReport& report);
+
+// The JONSWAP sea a table point stands for: peak ωp, Hs = 2√2 Ap (so that Ap = √(2 m0)),
+// band 0.35–4.8 ωp as the simulator synthesizes it, no vessel; σn² and q from the point.
+SpectralSea table_point_sea(const SeaState& point, double gamma);
+
+// The "spectral" variants: each family re-optimized for E under the (31) design's bounds.
+// Standard, lead-lag and zero displacement keep their phase laws ((19), (20) and (25) at
+// ωp) and get the cutoff minimizing E (deterministic 1-D searches); pole-zero gets all four
+// parameters, solved by spectral_pole_zero_from on variant_grid(sea) and given here as `u`.
+// Their J is still (31), for comparison; spectral_rms_m is √E.
+struct SpectralDesigns {
+  Design standard, lead_lag, zero_displacement, pole_zero;
+};
+SpectralGrid variant_grid(const SpectralSea& sea);
+SpectralDesigns spectral_designs_from(const SpectralSea& sea, const SeaState& point, const DesignOptions& options,
+                                      const PoleZeroVariables& u);
+
 }  // namespace heavekit::design

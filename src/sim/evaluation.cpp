@@ -10,7 +10,7 @@
 namespace heavekit::sim {
 
 std::string RunOptions::validate() const {
-  if (families.empty()) return "filters: at least one family is needed";
+  if (families.empty() && spectral_families.empty()) return "filters: at least one family is needed";
   if (!(sigma2_m2_s3 > 0.0 && sigma2_m2_s3 < 1.0)) return "sigma2 must be in (0, 1) (m/s²)²·s, got " + std::to_string(sigma2_m2_s3);
   if (!(nominal_omega_p_rad_s > 0.0 && nominal_omega_p_rad_s < 10.0))
     return "omega_p_rad_s must be in (0, 10) rad/s, got " + std::to_string(nominal_omega_p_rad_s);
@@ -27,8 +27,9 @@ namespace {
 
 template <std::size_t N>
 FilterRun run_one(const runtime::DesignTableView& table, const std::vector<double>& a, double rate, const RunOptions& o,
-                  Family family) {
+                  Family family, bool spectral) {
   runtime::AdaptiveOptions<double> ao;
+  ao.spectral = spectral;
   ao.sample_rate_hz = rate;
   ao.gravity_m_s2 = o.gravity_m_s2;
   ao.family = codegen::runtime_family(family);
@@ -45,6 +46,7 @@ FilterRun run_one(const runtime::DesignTableView& table, const std::vector<doubl
   auto filter = std::make_unique<runtime::AdaptiveHeaveFilter<double, N>>(table, ao);
   FilterRun r;
   r.family = family;
+  r.spectral = spectral;
   r.heave_m.resize(a.size());
   r.status.resize(a.size());
   r.omega_p_rad_s.resize(a.size());
@@ -103,14 +105,16 @@ std::vector<FilterRun> run_filters(const runtime::DesignTableView& table, const 
                                    const RunOptions& o) {
   if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument(e);
   std::vector<FilterRun> runs;
-  for (Family f : o.families) {
+  auto run = [&](Family f, bool spectral) {
     switch (o.estimator_window) {
-      case 256: runs.push_back(run_one<256>(table, a, rate, o, f)); break;
-      case 512: runs.push_back(run_one<512>(table, a, rate, o, f)); break;
-      case 1024: runs.push_back(run_one<1024>(table, a, rate, o, f)); break;
-      default: runs.push_back(run_one<2048>(table, a, rate, o, f)); break;
+      case 256: runs.push_back(run_one<256>(table, a, rate, o, f, spectral)); break;
+      case 512: runs.push_back(run_one<512>(table, a, rate, o, f, spectral)); break;
+      case 1024: runs.push_back(run_one<1024>(table, a, rate, o, f, spectral)); break;
+      default: runs.push_back(run_one<2048>(table, a, rate, o, f, spectral)); break;
     }
-  }
+  };
+  for (Family f : o.families) run(f, false);
+  for (Family f : o.spectral_families) run(f, true);
   return runs;
 }
 

@@ -2,6 +2,7 @@
 // Runs the runtime's AdaptiveHeaveFilter, the code a controller runs, over a record of
 // accelerometer samples for each chosen family, and scores its heave against a reference.
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "filters/families.h"
@@ -11,6 +12,7 @@ namespace heavekit::sim {
 
 struct RunOptions {
   std::vector<Family> families{std::begin(all_families), std::end(all_families)};
+  std::vector<Family> spectral_families;  // the spectral variants to run as well (tables' spectral_* columns)
   bool adaptive = true;                 // false: fixed designs at the nominal sea state
   double sigma2_m2_s3 = 1e-4;           // the σn² the design assumes (the data sheet's)
   double nominal_omega_p_rad_s = 0.63;  // the fixed design's sea state, and the estimator's start
@@ -24,6 +26,8 @@ struct RunOptions {
 
 struct FilterRun {
   Family family = Family::standard;
+  bool spectral = false;
+  std::string name() const { return (spectral ? "spectral_" : "") + std::string(json_name(family)); }
   std::vector<double> heave_m;
   std::vector<unsigned> status;               // runtime::HeaveStatus bits per sample
   std::vector<float> omega_p_rad_s, amplitude_m, omega_c_rad_s;  // estimates and design per sample

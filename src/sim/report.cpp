@@ -40,17 +40,28 @@ nlohmann::json truth(const sea::SeaSpectrum& sp, const Scenario& s) {
   return {{"omega_p_rad_s", t.omega_p_rad_s}, {"amplitude_m", t.amplitude_m}, {"heave_hs_m", t.hs_m}};
 }
 
+// The report's order: the paper's four, then their spectral variants.
+const std::vector<std::string>& reported_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (Family f : all_families) n.push_back(json_name(f));
+    for (Family f : all_families) n.push_back(std::string("spectral_") + json_name(f));
+    return n;
+  }();
+  return names;
+}
+
 }  // namespace
 
 nlohmann::json filters_report(const std::vector<FilterRun>& runs, const std::vector<Score>& scores) {
   const Score* standard = nullptr;
   for (std::size_t i = 0; i < runs.size(); ++i)
-    if (runs[i].family == Family::standard && scores[i].settled) standard = &scores[i];
+    if (runs[i].family == Family::standard && !runs[i].spectral && scores[i].settled) standard = &scores[i];
   nlohmann::json j = nlohmann::json::object();
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const Score& s = scores[i];
     const bool ok = s.settled;
-    j[json_name(runs[i].family)] = {
+    j[runs[i].name()] = {
         {"settled", s.settled},
         {"settling_time_s", number_or_null(s.settling_time_s, ok)},
         {"scored_s", s.scored_s},
@@ -118,12 +129,11 @@ std::string report_text(const nlohmann::json& r) {
     return std::string(b);
   };
   const bool hs = r.contains("truth") && r["truth"].contains("heave_hs_m");
-  std::snprintf(line, sizeof line, "%-18s %9s %9s %9s %8s %8s %8s %8s %8s %8s %8s %s\n", "filter", "settle_s", "rms_m",
+  std::snprintf(line, sizeof line, "%-26s %9s %9s %9s %8s %8s %8s %8s %8s %8s %8s %s\n", "filter", "settle_s", "rms_m",
                 "max_m", "rms_%std", "max_%std", "in_spec%", "lag_s", "wp_est", "Ap_est", "wc_mean",
                 hs ? "  rms_%Hs  from_start_rms_m from_start_%Hs" : "  from_start_rms_m");
   out << line;
-  for (Family family : all_families) {
-    const std::string name = json_name(family);
+  for (const std::string& name : reported_names()) {
     if (!r.at("filters").contains(name)) continue;
     const nlohmann::json& f = r["filters"][name];
     std::string tail;
@@ -135,7 +145,7 @@ std::string report_text(const nlohmann::json& r) {
     } else {
       tail = "  " + num(f["rms_from_start_m"], "%16.4f");
     }
-    std::snprintf(line, sizeof line, "%-18s %9s %9s %9s %8s %8s %8s %8s %8s %8s %8s%s\n", name.c_str(),
+    std::snprintf(line, sizeof line, "%-26s %9s %9s %9s %8s %8s %8s %8s %8s %8s %8s%s\n", name.c_str(),
                   num(f["settling_time_s"], "%.0f").c_str(), num(f["rms_m"], "%.4f").c_str(), num(f["max_m"], "%.4f").c_str(),
                   num(f["rms_pct_of_standard"], "%.1f").c_str(), num(f["max_pct_of_standard"], "%.1f").c_str(),
                   num(f["within_spec_pct"], "%.1f").c_str(), num(f["best_lag_s"], "%.3f").c_str(),
@@ -143,8 +153,7 @@ std::string report_text(const nlohmann::json& r) {
                   num(f["omega_c_mean_rad_s"], "%.4f").c_str(), tail.c_str());
     out << line;
   }
-  for (Family family : all_families) {
-    const std::string name = json_name(family);
+  for (const std::string& name : reported_names()) {
     if (r.at("filters").contains(name) && r["filters"][name].contains("offline_yardstick_rms_m"))
       out << "offline zero-phase integration (non-causal yardstick) over " << name << "'s window: rms "
           << num(r["filters"][name]["offline_yardstick_rms_m"], "%.4f") << " m; " << name << " at "
@@ -153,8 +162,7 @@ std::string report_text(const nlohmann::json& r) {
   if (r.contains("causal_limit")) {
     out << "causal limit (Wiener-Kolmogorov; " << r["causal_limit"]["sea"].get<std::string>() << ", its σn², a constant bias): "
         << num(r["causal_limit"]["causal_rms_m"], "%.4f") << " m; RMS as a multiple of it:";
-    for (Family family : all_families) {
-      const std::string name = json_name(family);
+    for (const std::string& name : reported_names()) {
       if (r.at("filters").contains(name) && r["filters"][name].contains("rms_over_causal_limit"))
         out << " " << name << " " << num(r["filters"][name]["rms_over_causal_limit"], "%.1f");
     }
@@ -183,7 +191,7 @@ std::string time_series_csv(const std::vector<FilterRun>& runs, const std::vecto
   out.precision(9);
   out << "time_s,reference_m";
   for (const auto& r : runs) {
-    const std::string n = json_name(r.family);
+    const std::string n = r.name();
     out << "," << n << "_heave_m," << n << "_omega_p_rad_s," << n << "_amplitude_m," << n << "_omega_c_rad_s," << n << "_status";
   }
   out << "\n";

@@ -8,6 +8,7 @@
 
 #include "core/halton.h"
 #include "design/ipopt_solver.h"
+#include "design/spectral_cost.h"
 #include "heavekit/runtime/table_interpolation.h"
 
 namespace heavekit::sweep {
@@ -17,7 +18,8 @@ std::size_t point_index(const SweepConfig& c, int i, int j, int k) {
 }
 
 design::PointDesign rebuild_point(const SweepConfig& config, const design::SeaState& sea,
-                                  const design::SolveReport& solve, const design::Design* evaluated_pole_zero) {
+                                  const design::SolveReport& solve, const design::Design* evaluated_pole_zero,
+                                  const design::SolveReport* spectral_solve) {
   design::PointDesign p;
   p.sea = sea;
   p.standard = design::standard_design(sea, config.design);
@@ -29,6 +31,16 @@ design::PointDesign rebuild_point(const SweepConfig& config, const design::SeaSt
     p.pole_zero.note = "no design within the bounds meets settling_max_s";
   p.pole_zero.admissible = p.pole_zero.stable && solve.min_constraint_margin >= -1e-9;
   p.solve = solve;
+  if (spectral_solve) {
+    const design::SpectralDesigns s = design::spectral_designs_from(
+        design::table_point_sea(sea, config.design.lead_lag.jonswap_gamma), sea, config.design, spectral_solve->variables);
+    p.has_spectral = true;
+    p.spectral_standard = s.standard;
+    p.spectral_lead_lag = s.lead_lag;
+    p.spectral_zero_displacement = s.zero_displacement;
+    p.spectral_pole_zero = s.pole_zero;
+    p.spectral_solve = *spectral_solve;
+  }
   return p;
 }
 
@@ -47,15 +59,23 @@ SweepResult run_sweep(const SweepConfig& config, const RunOptions& options) {
   auto worker = [&]() {
     for (std::size_t l = next_line++; l < lines.size(); l = next_line++) {
       const int j = lines[l] / config.sigma2.count, k = lines[l] % config.sigma2.count;
-      std::optional<design::PoleZeroVariables> warm;
+      std::optional<design::PoleZeroVariables> warm, spectral_warm;
       for (int i = 0; i < config.omega_p.count; ++i) {
         const design::SeaState sea{wp[static_cast<std::size_t>(i)], amp[static_cast<std::size_t>(j)],
                                    s2[static_cast<std::size_t>(k)], config.design.sensor.intensity_m2_s5()};
         design::SolveReport solve;
         const design::Design pole_zero = design::pole_zero_design(sea, config.design, warm ? &*warm : nullptr, solve);
         warm = solve.variables;
+        // The spectral pole-zero variant, from the (31) optimum, its own neighbour and the standard filter.
+        const design::SpectralSea spectral_sea = design::table_point_sea(sea, config.design.lead_lag.jonswap_gamma);
+        std::vector<design::PoleZeroVariables> starts{solve.variables};
+        if (spectral_warm) starts.push_back(*spectral_warm);
+        starts.push_back(design::global_starts(sea, config.design, nullptr).front());
+        design::SolveReport spectral;
+        design::spectral_pole_zero_from(spectral_sea, design::variant_grid(spectral_sea), config.design, starts, spectral);
+        spectral_warm = spectral.variables;
         PointRecord& record = result.points[point_index(config, i, j, k)];
-        record.design = rebuild_point(config, sea, solve, &pole_zero);
+        record.design = rebuild_point(config, sea, solve, &pole_zero, &spectral);
         record.computed = true;
         if (options.cross_check_ipopt) {
           const design::IpoptResult ip = design::solve_pole_zero_ipopt(sea, config.design);

@@ -41,9 +41,11 @@ SweepResult run_sweep(const SweepConfig& config, const RunOptions& options);
 // Rebuilds a grid point from the optimizer's variables and solver statistics (what a shard
 // stores): the same code path as a direct run, so merged files are byte-identical.
 // `evaluated_pole_zero`, when given, is that design already evaluated by the solve.
+// `spectral_solve`, when given, holds the spectral pole-zero variables (spectral_cost.h).
 design::PointDesign rebuild_point(const SweepConfig& config, const design::SeaState& sea,
                                   const design::SolveReport& solve,
-                                  const design::Design* evaluated_pole_zero = nullptr);
+                                  const design::Design* evaluated_pole_zero = nullptr,
+                                  const design::SolveReport* spectral_solve = nullptr);
 
 struct InterpolationQuality {
   int samples = 0;

@@ -56,6 +56,8 @@ struct AdaptiveOptions {
   T drift_limit_m = T(0.1);
   T drift_limit_fraction = T(0.05);
   FilterFamily family = FilterFamily::pole_zero;
+  bool spectral = false;          // the family's spectral variant (tables' spectral_* columns); a table
+                                  // without them gives the (31) design and raises heave_design_refused
   T sigma2 = T(1e-4);             // the IMU's σn² [(m/s²)²·s], a table axis
   T settling_cycles = T(16);      // the filter counts as settling for settling_cycles/ωc after (re)start
   // Re-design only when ωp or Ap has moved by more than this fraction since the last design.
@@ -140,7 +142,7 @@ class AdaptiveHeaveFilter {
     const unsigned sea = estimator_.status();
     if ((sea & sea_state_settling) || T(samples_since_start_) < settling_samples_) status |= heave_settling;
     if (sea & sea_state_calm) status |= heave_calm_sea;
-    if (lookup_status_ != lookup_ok) status |= heave_out_of_table;
+    if (lookup_status_ & ~unsigned(spectral_unavailable)) status |= heave_out_of_table;
     if (refused_) status |= heave_design_refused;
     return {out.heave_m, out.heave_rate_m_s, status};
   }
@@ -188,9 +190,9 @@ class AdaptiveHeaveFilter {
   }
 
   void redesign(T omega_p, T amplitude) noexcept {
-    const TableLookup<T> looked_up = lookup_design(table_, o_.family, omega_p, amplitude, o_.sigma2);
+    const TableLookup<T> looked_up = lookup_design(table_, o_.family, omega_p, amplitude, o_.sigma2, o_.spectral);
     const FilterCoefficients<T> c = make_coefficients(looked_up.design, T(1) / o_.sample_rate_hz, omega_p);
-    refused_ = !c.valid;
+    refused_ = !c.valid || (looked_up.status & spectral_unavailable);
     if (!c.valid) return;
     if (o_.bumpless) filter_.retune(design_, looked_up.design, c, omega_p);
     design_ = looked_up.design;

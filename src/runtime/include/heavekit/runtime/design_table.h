@@ -11,6 +11,7 @@ enum LookupStatus : unsigned {
   omega_p_out_of_range = 1u << 0,   // clamped to the table's ωp edge
   amplitude_out_of_range = 1u << 1, // clamped to the table's Ap edge
   sigma2_out_of_range = 1u << 2,    // clamped to the table's σn² edge
+  spectral_unavailable = 1u << 3,   // the spectral variant was asked of a table without it: the (31) design given
 };
 
 template <class T>
@@ -34,6 +35,14 @@ struct DesignTableView {
   const double* pole_zero_gain = nullptr;
   const double* pole_zero_zero_rad_s = nullptr;
   const double* pole_zero_pole_rad_s = nullptr;
+  // The spectral variants (the same families re-optimized for the spectrum-weighted error),
+  // in the same order; null in tables without them.
+  const double* spectral[10] = {};
+  bool has_spectral() const noexcept {
+    for (const double* c : spectral)
+      if (!c) return false;
+    return true;
+  }
 };
 
 // The view of a generated header's tables: view_of<heavekit::tables::Table>().
@@ -57,13 +66,20 @@ DesignTableView view_of() noexcept {
   v.pole_zero_gain = Table::pole_zero_gain.data();
   v.pole_zero_zero_rad_s = Table::pole_zero_zero_rad_s.data();
   v.pole_zero_pole_rad_s = Table::pole_zero_pole_rad_s.data();
+  const double* spectral[10] = {Table::spectral_standard_omega_c_rad_s.data(), Table::spectral_lead_lag_omega_c_rad_s.data(),
+                                Table::spectral_lead_lag_v.data(), Table::spectral_lead_lag_w_rad_s.data(),
+                                Table::spectral_zero_displacement_omega_c_rad_s.data(), Table::spectral_zero_displacement_a_rad_s.data(),
+                                Table::spectral_pole_zero_omega_c_rad_s.data(), Table::spectral_pole_zero_gain.data(),
+                                Table::spectral_pole_zero_zero_rad_s.data(), Table::spectral_pole_zero_pole_rad_s.data()};
+  for (int i = 0; i < 10; ++i) v.spectral[i] = spectral[i];
   return v;
 }
 
-// Multilinear in the sweep's (log) axes, clamped at the edges with status bits.
+// Multilinear in the sweep's (log) axes, clamped at the edges with status bits. `spectral`
+// picks the spectral variant (the table must have them: has_spectral()).
 template <class T>
 TableLookup<T> lookup_design(const DesignTableView& table, FilterFamily family, T omega_p_rad_s, T amplitude_m,
-                             T sigma2) noexcept {
+                             T sigma2, bool spectral = false) noexcept {
   const GridView& grid = table.grid;
   const AxisPosition<T> pos[3] = {locate(grid.axes[0], omega_p_rad_s), locate(grid.axes[1], amplitude_m),
                                   locate(grid.axes[2], sigma2)};
@@ -71,25 +87,31 @@ TableLookup<T> lookup_design(const DesignTableView& table, FilterFamily family, 
   out.status = (pos[0].clamped ? omega_p_out_of_range : 0u) | (pos[1].clamped ? amplitude_out_of_range : 0u) |
                (pos[2].clamped ? sigma2_out_of_range : 0u);
   auto at = [&](const double* column) { return interpolate(grid, column, pos); };
+  const double* const paper[10] = {table.standard_omega_c_rad_s, table.lead_lag_omega_c_rad_s, table.lead_lag_v,
+                                   table.lead_lag_w_rad_s, table.zero_displacement_omega_c_rad_s,
+                                   table.zero_displacement_a_rad_s, table.pole_zero_omega_c_rad_s, table.pole_zero_gain,
+                                   table.pole_zero_zero_rad_s, table.pole_zero_pole_rad_s};
+  const double* const* c = spectral && table.has_spectral() ? table.spectral : paper;
+  if (spectral && !table.has_spectral()) out.status |= spectral_unavailable;
   FilterDesign<T>& d = out.design;
   d.family = family;
   d.zeta = T(table.zeta);
   switch (family) {
-    case FilterFamily::standard: d.omega_c_rad_s = at(table.standard_omega_c_rad_s); break;
+    case FilterFamily::standard: d.omega_c_rad_s = at(c[0]); break;
     case FilterFamily::lead_lag:
-      d.omega_c_rad_s = at(table.lead_lag_omega_c_rad_s);
-      d.v = at(table.lead_lag_v);
-      d.w_rad_s = at(table.lead_lag_w_rad_s);
+      d.omega_c_rad_s = at(c[1]);
+      d.v = at(c[2]);
+      d.w_rad_s = at(c[3]);
       break;
     case FilterFamily::zero_displacement:
-      d.omega_c_rad_s = at(table.zero_displacement_omega_c_rad_s);
-      d.a_rad_s = at(table.zero_displacement_a_rad_s);
+      d.omega_c_rad_s = at(c[4]);
+      d.a_rad_s = at(c[5]);
       break;
     case FilterFamily::pole_zero:
-      d.omega_c_rad_s = at(table.pole_zero_omega_c_rad_s);
-      d.gain = at(table.pole_zero_gain);
-      d.zero_rad_s = at(table.pole_zero_zero_rad_s);
-      d.pole_rad_s = at(table.pole_zero_pole_rad_s);
+      d.omega_c_rad_s = at(c[6]);
+      d.gain = at(c[7]);
+      d.zero_rad_s = at(c[8]);
+      d.pole_rad_s = at(c[9]);
       break;
   }
   return out;
