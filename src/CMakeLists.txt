@@ -21,6 +21,7 @@ add_library(heavekit_design STATIC
   design/options.cpp
   design/point_design.cpp
   design/spectral_cost.cpp
+  design/shaping_filter.cpp
   limit/wiener.cpp
   codegen/design_json.cpp
   design/ipopt_solver.cpp

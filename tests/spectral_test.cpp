@@ -3,6 +3,7 @@
 // realistic-mems goal at long periods.
 #include <catch2/catch.hpp>
 
+#include "design/shaping_filter.h"
 #include "design/spectral_cost.h"
 #include "sim/scenario.h"
 #include "test_support.h"
@@ -68,5 +69,24 @@ TEST_CASE("realistic-mems at Tp 20 s: no pole-zero filter can be within max(5 cm
     const double rms = std::sqrt(design::spectral_error(best.transfer_function(butterworth_zeta), sea).total_m2());
     INFO("Tp " << tp << " best RMS " << rms << " tolerance " << tolerance);
     CHECK((rms > tolerance / 1.96) == (tp == 20.0));
+  }
+}
+
+TEST_CASE("the rational shaping filter: the spectral error as an exact Phillips integral, against quadrature") {
+  // Reported in docs/limit.md: the fit's error in Hs and in the cost of the (31) and spectral designs.
+  for (const char* name : {"constant-bias", "realistic-mems", "long-swell"}) {
+    INFO(name);
+    const sim::Scenario s = sim::scenario(name);
+    const design::SpectralSea sea = sim::spectral_sea(s, s.imu.bias_random_walk_m2_s5);
+    const design::ShapingFilter fit = design::fit_shaping_filter(sea);
+    CHECK(fit.F.stability() == Stability::stable);
+    CHECK(std::abs(fit.hs_rel_error) < 2e-3);
+    CHECK(fit.spectrum_rel_rms_error < 0.05);
+    design::SolveReport report;
+    const design::Design spectral = design::spectral_pole_zero_design(sea, design::DesignOptions{}, report);
+    for (const TransferFunction& h : {transfer_function(StandardFilter{0.02}), spectral.transfer_function(butterworth_zeta)}) {
+      const double quadrature = design::spectral_error(h, sea).wave_m2, exact = design::shaped_wave_error(h, fit);
+      CHECK(rel_diff(exact, quadrature) < 0.02);
+    }
   }
 }
