@@ -121,22 +121,20 @@ Design zero_displacement_design(const SeaState& sea, const DesignOptions& option
 
 namespace {
 
-using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 4, 1>>;
-
 struct Problem {
-  const SeaState* sea;
-  const DesignOptions* options;
-  double scale;  // J of the standard design, so the optimizer sees O(1) values
+  const std::function<bool(const PoleZeroAD*, PoleZeroAD&)>* cost;
+  double scale;
+  double band_gain_min;
   int evaluations = 0;
 };
 
 double objective(unsigned n, const double* x, double* grad, void* data) {
   auto* p = static_cast<Problem*>(data);
   ++p->evaluations;
-  AD u[4];
-  for (unsigned i = 0; i < n; ++i) u[i] = AD(x[i], 4, static_cast<int>(i));
-  AD J;
-  if (!pole_zero_cost(u, *p->sea, p->options->cost, p->options->zeta, J)) {
+  PoleZeroAD u[4];
+  for (unsigned i = 0; i < n; ++i) u[i] = PoleZeroAD(x[i], 4, static_cast<int>(i));
+  PoleZeroAD J;
+  if (!(*p->cost)(u, J)) {
     if (grad) std::fill(grad, grad + n, 0.0);
     return 1e30;
   }
@@ -145,13 +143,43 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
   return J.value() / p->scale;
 }
 
-nlopt::algorithm algorithm_named(const std::string& name) { return name == "mma" ? nlopt::LD_MMA : nlopt::LD_SLSQP; }
-
 double band_gain(unsigned, const double* x, double* grad, void* data) {
-  return band_gain_constraint(x, static_cast<Problem*>(data)->options->constraints.band_gain_min, grad);
+  return band_gain_constraint(x, static_cast<Problem*>(data)->band_gain_min, grad);
 }
 
 }  // namespace
+
+LocalSolve solve_pole_zero_local(const std::function<bool(const PoleZeroAD*, PoleZeroAD&)>& cost, double scale,
+                                 const DesignOptions& options, PoleZeroVariables& u) {
+  PoleZeroVariables lo, hi;
+  variable_bounds(options.constraints, lo, hi);
+  for (int i = 0; i < 4; ++i) u[i] = std::clamp(u[i], lo[i], hi[i]);
+  Problem problem{&cost, scale, options.constraints.band_gain_min};
+  nlopt::opt opt(options.solver.local_algorithm == "mma" ? nlopt::LD_MMA : nlopt::LD_SLSQP, 4);
+  opt.set_lower_bounds(std::vector<double>(lo.begin(), lo.end()));
+  opt.set_upper_bounds(std::vector<double>(hi.begin(), hi.end()));
+  opt.set_min_objective(objective, &problem);
+  opt.add_inequality_constraint(band_gain, &problem, 1e-12);
+  opt.set_ftol_rel(options.solver.relative_tolerance);
+  opt.set_xtol_rel(1e-10);
+  opt.set_maxeval(options.solver.max_evaluations);
+  std::vector<double> x(u.begin(), u.end());
+  LocalSolve out;
+  double f = 0.0;
+  try {
+    const nlopt::result r = opt.optimize(x, f);
+    if (r == nlopt::MAXEVAL_REACHED) out.status = "max_evaluations";
+  } catch (const nlopt::roundoff_limited&) {
+    f = objective(4, x.data(), nullptr, &problem);  // converged as far as rounding allows
+  } catch (const std::exception&) {
+    out.status = "failed";
+    f = objective(4, x.data(), nullptr, &problem);
+  }
+  out.evaluations = problem.evaluations;
+  for (int i = 0; i < 4; ++i) u[i] = x[static_cast<std::size_t>(i)];
+  out.value = f * scale;
+  return out;
+}
 
 void variable_bounds(const Constraints& c, PoleZeroVariables& lo, PoleZeroVariables& hi) {
   lo = {std::log(c.omega_c_ratio_min), c.gain_min, c.zero_ratio_min, -c.pole_ratio_max};
@@ -178,33 +206,14 @@ std::vector<PoleZeroVariables> global_starts(const SeaState& sea, const DesignOp
 
 double solve_pole_zero_from(const SeaState& sea, const DesignOptions& options, PoleZeroVariables& u, int& evaluations,
                             std::string& status) {
-  PoleZeroVariables lo, hi;
-  variable_bounds(options.constraints, lo, hi);
-  for (int i = 0; i < 4; ++i) u[i] = std::clamp(u[i], lo[i], hi[i]);
-  Problem problem{&sea, &options, std::max(standard_reference_cost(sea, options), 1e-300)};
-  nlopt::opt opt(algorithm_named(options.solver.local_algorithm), 4);
-  opt.set_lower_bounds(std::vector<double>(lo.begin(), lo.end()));
-  opt.set_upper_bounds(std::vector<double>(hi.begin(), hi.end()));
-  opt.set_min_objective(objective, &problem);
-  opt.add_inequality_constraint(band_gain, &problem, 1e-12);
-  opt.set_ftol_rel(options.solver.relative_tolerance);
-  opt.set_xtol_rel(1e-10);
-  opt.set_maxeval(options.solver.max_evaluations);
-  std::vector<double> x(u.begin(), u.end());
-  double f = 0.0;
-  status = "ok";
-  try {
-    const nlopt::result r = opt.optimize(x, f);
-    if (r == nlopt::MAXEVAL_REACHED) status = "max_evaluations";
-  } catch (const nlopt::roundoff_limited&) {
-    f = objective(4, x.data(), nullptr, &problem);  // converged as far as rounding allows
-  } catch (const std::exception&) {
-    status = "failed";
-    f = objective(4, x.data(), nullptr, &problem);
-  }
-  evaluations += problem.evaluations;
-  for (int i = 0; i < 4; ++i) u[i] = x[static_cast<std::size_t>(i)];
-  return f * problem.scale;
+  const std::function<bool(const PoleZeroAD*, PoleZeroAD&)> cost = [&](const PoleZeroAD* v, PoleZeroAD& J) {
+    return pole_zero_cost(v, sea, options.cost, options.zeta, J);
+  };
+  // Scaled by the standard design's J, so the optimizer sees O(1) values.
+  const LocalSolve r = solve_pole_zero_local(cost, std::max(standard_reference_cost(sea, options), 1e-300), options, u);
+  evaluations += r.evaluations;
+  status = r.status;
+  return r.value;
 }
 
 Design pole_zero_from_variables(const SeaState& sea, const DesignOptions& options, const PoleZeroVariables& u) {

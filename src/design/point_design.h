@@ -1,8 +1,11 @@
 #pragma once
 // One grid point: the four families' designs at a sea state, all scored by the same J (31).
+#include <Eigen/Core>
 #include <array>
+#include <functional>
 #include <optional>
 #include <string>
+#include <unsupported/Eigen/AutoDiff>
 #include <vector>
 
 #include "design/options.h"
@@ -73,6 +76,19 @@ std::vector<PoleZeroVariables> global_starts(const SeaState& sea, const DesignOp
 // The pole-zero design by multi-start NLopt; warm_start (if any) is the neighbour's solution.
 Design pole_zero_design(const SeaState& sea, const DesignOptions& options, const PoleZeroVariables* warm_start,
                         SolveReport& report);
+// One bounded SLSQP solve in the scaled variables with the band-gain constraint, for any
+// pole-zero objective: `cost` evaluates it on AutoDiff scalars (exact gradients) and returns
+// false where the filter is not Hurwitz; `scale` brings it to O(1). u is moved to the
+// solution; returns its value, and status ok | max_evaluations | failed.
+using PoleZeroAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 4, 1>>;
+struct LocalSolve {
+  double value = 0.0;
+  std::string status = "ok";
+  int evaluations = 0;
+};
+LocalSolve solve_pole_zero_local(const std::function<bool(const PoleZeroAD*, PoleZeroAD&)>& cost, double scale,
+                                 const DesignOptions& options, PoleZeroVariables& u);
+
 // The local solve alone, from one start (exposed for the multi-start tests).
 double solve_pole_zero_from(const SeaState& sea, const DesignOptions& options, PoleZeroVariables& u, int& evaluations,
                             std::string& status);

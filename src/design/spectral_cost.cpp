@@ -5,7 +5,6 @@
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <boost/math/tools/minima.hpp>
 #include <cmath>
-#include <nlopt.hpp>
 #include <sstream>
 #include <unsupported/Eigen/AutoDiff>
 
@@ -70,8 +69,6 @@ SpectralGrid spectral_grid(const SpectralSea& sea, int panels) {
 
 namespace {
 
-using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 4, 1>>;
-
 template <class T>
 bool spectral_pole_zero_mse(const T* u, const SpectralSea& sea, const SpectralGrid& grid, double zeta, T& out) {
   const T omega_c = T(exp(u[0]) * sea.omega_p_rad_s);
@@ -96,71 +93,25 @@ bool spectral_pole_zero_mse(const T* u, const SpectralSea& sea, const SpectralGr
   return true;
 }
 
-struct Problem {
-  const SpectralSea* sea;
-  const SpectralGrid* grid;
-  const DesignOptions* options;
-  double scale;
-  int evaluations = 0;
-};
-
-double objective(unsigned n, const double* x, double* grad, void* data) {
-  auto* p = static_cast<Problem*>(data);
-  ++p->evaluations;
-  AD u[4];
-  for (unsigned i = 0; i < n; ++i) u[i] = AD(x[i], 4, static_cast<int>(i));
-  AD E;
-  if (!spectral_pole_zero_mse(u, *p->sea, *p->grid, p->options->zeta, E)) {
-    if (grad) std::fill(grad, grad + n, 0.0);
-    return 1e30;
-  }
-  if (grad)
-    for (unsigned i = 0; i < n; ++i) grad[i] = E.derivatives()(static_cast<int>(i)) / p->scale;
-  return E.value() / p->scale;
-}
-
-double band_gain(unsigned, const double* x, double* grad, void* data) {
-  return band_gain_constraint(x, static_cast<Problem*>(data)->options->constraints.band_gain_min, grad);
-}
-
 }  // namespace
 
 PoleZeroVariables spectral_pole_zero_from(const SpectralSea& sea, const SpectralGrid& grid, const DesignOptions& options,
                                           const std::vector<PoleZeroVariables>& starts, SolveReport& report) {
-  PoleZeroVariables lo, hi, best_u{};
-  variable_bounds(options.constraints, lo, hi);
   double m0 = 0.0;
   for (double w : grid.weight) m0 += w;
+  const std::function<bool(const PoleZeroAD*, PoleZeroAD&)> cost = [&](const PoleZeroAD* v, PoleZeroAD& E) {
+    return spectral_pole_zero_mse(v, sea, grid, options.zeta, E);
+  };
+  PoleZeroVariables best_u{};
   double best = INFINITY;
-  const double scale = std::max(m0 * 1e-3, 1e-300);
   for (PoleZeroVariables u : starts) {
-    for (int i = 0; i < 4; ++i) u[i] = std::clamp(u[i], lo[i], hi[i]);
-    Problem problem{&sea, &grid, &options, scale};
-    nlopt::opt opt(nlopt::LD_SLSQP, 4);
-    opt.set_lower_bounds(std::vector<double>(lo.begin(), lo.end()));
-    opt.set_upper_bounds(std::vector<double>(hi.begin(), hi.end()));
-    opt.set_min_objective(objective, &problem);
-    opt.add_inequality_constraint(band_gain, &problem, 1e-12);
-    opt.set_ftol_rel(options.solver.relative_tolerance);
-    opt.set_xtol_rel(1e-10);
-    opt.set_maxeval(options.solver.max_evaluations);
-    std::vector<double> x(u.begin(), u.end());
-    double f = 0.0;
-    std::string status = "ok";
-    try {
-      if (opt.optimize(x, f) == nlopt::MAXEVAL_REACHED) status = "max_evaluations";
-    } catch (const nlopt::roundoff_limited&) {
-      f = objective(4, x.data(), nullptr, &problem);
-    } catch (const std::exception&) {
-      status = "failed";
-      f = objective(4, x.data(), nullptr, &problem);
-    }
-    report.evaluations += problem.evaluations;
+    const LocalSolve r = solve_pole_zero_local(cost, std::max(m0 * 1e-3, 1e-300), options, u);
+    report.evaluations += r.evaluations;
     ++report.local_solves;
-    if (f < best && band_gain_constraint(x.data(), options.constraints.band_gain_min, nullptr) <= 1e-9) {
-      best = f;
-      for (int i = 0; i < 4; ++i) best_u[i] = x[static_cast<std::size_t>(i)];
-      report.status = status;
+    if (r.value < best && band_gain_constraint(u.data(), options.constraints.band_gain_min, nullptr) <= 1e-9) {
+      best = r.value;
+      best_u = u;
+      report.status = r.status;
     }
   }
   report.variables = best_u;
