@@ -3,9 +3,9 @@
 #include <iostream>
 
 #include "codegen/design_json.h"
+#include "codegen/table_reader.h"
 #include "commands.h"
 #include "design_options_cli.h"
-#include "codegen/table_reader.h"
 #include "heavekit/runtime/design_table.h"
 #include "io/atomic_file.h"
 
@@ -41,18 +41,24 @@ Command add_lookup_command(CLI::App& root) {
   app->add_flag("--json", opt->json, "print JSON (the shape of optimize --json, plus status)");
   auto run = [opt]() {
     opt->design.finalize();
-    const design::SeaState& sea = opt->design.sea;
     const codegen::LoadedTables tables = codegen::load_tables(io::read_file(opt->tables), opt->tables);
+    design::SeaState sea = opt->design.sea;
+    sea.drift_m2_s5 = tables.drift_m2_s5;  // J as the tables' designs were scored
     const runtime::DesignTableView view = tables.view();
     nlohmann::json j;
-    j["sea_state"] = {{"omega_p_rad_s", sea.omega_p_rad_s}, {"amplitude_m", sea.amplitude_m}, {"sigma2", sea.sigma2}};
+    j["sea_state"] = {{"omega_p_rad_s", sea.omega_p_rad_s}, {"amplitude_m", sea.amplitude_m}, {"sigma2", sea.sigma2},
+                      {"drift_m2_s5", sea.drift_m2_s5}};
     unsigned status = 0;
-    for (Family f : all_families) {
-      const auto looked_up = runtime::lookup_design(view, codegen::runtime_family(f), sea.omega_p_rad_s, sea.amplitude_m, sea.sigma2);
-      status |= looked_up.status;
-      design::Design d = from_runtime(looked_up.design, f);
-      design::evaluate_design(d, sea, opt->design.options);
-      j["families"][json_name(f)] = codegen::to_json(d);
+    for (bool spectral : {false, true}) {
+      if (spectral && !view.has_spectral()) break;
+      for (Family f : all_families) {
+        const auto looked_up = runtime::lookup_design(view, codegen::runtime_family(f), sea.omega_p_rad_s, sea.amplitude_m,
+                                                      sea.sigma2, spectral);
+        status |= looked_up.status;
+        design::Design d = from_runtime(looked_up.design, f);
+        design::evaluate_design(d, sea, opt->design.options);
+        j["families"][(spectral ? "spectral_" : "") + std::string(json_name(f))] = codegen::to_json(d);
+      }
     }
     j["status"] = nlohmann::json::array();
     if (status == runtime::lookup_ok) j["status"].push_back("ok");

@@ -15,13 +15,14 @@ std::string design_table(const nlohmann::json& point) {
   const auto& sea = point["sea_state"];
   out << "sea state: ωp = " << sea["omega_p_rad_s"].get<double>() << " rad/s, Ap = " << sea["amplitude_m"].get<double>()
       << " m, σn² = " << sea["sigma2"].get<double>() << " (m/s²)²·s\n\n";
-  for (const char* name : {"standard", "lead_lag", "zero_displacement", "pole_zero"}) {
+  for (const char* name : {"standard", "lead_lag", "zero_displacement", "pole_zero", "spectral_standard", "spectral_lead_lag",
+                           "spectral_zero_displacement", "spectral_pole_zero"}) {
     if (!point["families"].contains(name)) continue;
     const auto& f = point["families"][name];
-    out << std::left << std::setw(18) << name;
+    out << std::left << std::setw(27) << name;
     for (auto& [key, value] : f.items())
       if (value.is_number() && key != "J") out << key << "=" << value.get<double>() << " ";
-    out << "\n" << std::setw(18) << "" << "J=" << f["J"] << " errors=" << f["errors"].dump()
+    out << "\n" << std::setw(27) << "" << "J=" << f["J"] << " errors=" << f["errors"].dump()
         << (f.value("admissible", true) ? "" : " (not admissible)") << "\n";
   }
   if (point.contains("solver")) out << "\nsolver: " << point["solver"].dump() << "\nchecks: " << point["checks"].dump() << "\n";
