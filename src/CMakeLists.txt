@@ -22,6 +22,7 @@ add_library(heavekit_design STATIC
   design/point_design.cpp
   design/spectral_cost.cpp
   design/shaping_filter.cpp
+  design/higher_order.cpp
   limit/wiener.cpp
   codegen/design_json.cpp
   design/ipopt_solver.cpp

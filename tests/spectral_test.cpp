@@ -3,6 +3,7 @@
 // realistic-mems goal at long periods.
 #include <catch2/catch.hpp>
 
+#include "design/higher_order.h"
 #include "design/shaping_filter.h"
 #include "design/spectral_cost.h"
 #include "sim/scenario.h"
@@ -88,5 +89,35 @@ TEST_CASE("the rational shaping filter: the spectral error as an exact Phillips 
       const double quadrature = design::spectral_error(h, sea).wave_m2, exact = design::shaped_wave_error(h, fit);
       CHECK(rel_diff(exact, quadrature) < 0.02);
     }
+  }
+}
+
+TEST_CASE("the higher-order family (design side): stable and bounded by construction, better than pole-zero, within 2× the limit") {
+  const sim::Scenario s = sim::scenario("constant-bias");
+  const design::SpectralSea sea = sim::spectral_sea(s, 0.0);
+  limit::LimitOptions lo = sim::limit_options(s);
+  const double limit = limit::causal_limit(lo).causal_rms_m;
+  design::SolveReport report;
+  const double pole_zero = std::sqrt(design::spectral_error(
+      design::spectral_pole_zero_design(sea, design::DesignOptions{}, report).transfer_function(butterworth_zeta), sea).total_m2());
+  double previous = INFINITY;
+  for (int order : {6, 8}) {
+    INFO("order " << order);
+    design::HigherOrderOptions ho;
+    ho.order = order;
+    const design::HigherOrderDesign d = design::higher_order_design(sea, design::DesignOptions{}, ho);
+    CHECK(d.h.stability() == Stability::stable);
+    CHECK(d.h.denominator().degree() == order);
+    CHECK(d.h.numerator().degree() == order - 2);           // K/s² at high frequency
+    CHECK(d.h.numerator().coefficients().back() == 0.0);     // the double zero at the origin
+    CHECK(d.h.numerator().coefficients()[static_cast<std::size_t>(order - 3)] == 0.0);
+    CHECK(d.smallest_damping >= 0.1 * (1 - 1e-6));
+    CHECK(d.slowest_pole_rad_s >= 0.0190);                   // no slower than the pole-zero filter's pole
+    CHECK(d.spectral_rms_m < pole_zero);
+    // The quadrature the optimizer used agrees with the independent adaptive one.
+    CHECK(rel_diff(std::sqrt(design::spectral_error(d.h, sea).total_m2()), d.spectral_rms_m) < 1e-4);
+    CHECK(d.spectral_rms_m <= previous * 1.001);
+    previous = d.spectral_rms_m;
+    if (order == 8) CHECK(d.spectral_rms_m <= 2.0 * limit);
   }
 }
