@@ -72,6 +72,9 @@ TEST_CASE("output is byte-identical whatever --jobs is, and merged shards equal 
   fs::remove_all(dir);
 }
 
+// Not under the sanitizers: Ipopt's serial solves of every point take minutes there, and
+// the Release run checks the same path.
+#ifndef HEAVEKIT_SANITIZED
 TEST_CASE("the Ipopt cross-check runs under parallel jobs and agrees with NLopt") {
   const std::string dir = temp_dir("cross_check");
   const std::string config = write(dir, "small.json", kSmallConfig);
@@ -83,6 +86,7 @@ TEST_CASE("the Ipopt cross-check runs under parallel jobs and agrees with NLopt"
   for (const auto& point : j["points"]) CHECK(point["cross_check"]["ipopt_status"] == "ok");
   fs::remove_all(dir);
 }
+#endif
 
 TEST_CASE("bad configurations exit 2 naming the field and leave existing outputs byte-identical") {
   const std::string dir = temp_dir("bad");
