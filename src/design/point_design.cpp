@@ -38,16 +38,19 @@ double clamp_cutoff(double omega_c, const SeaState& sea, const Constraints& c, s
 
 }  // namespace
 
-void evaluate_design(Design& d, const SeaState& sea, const DesignOptions& options) {
+void evaluate_design(Design& d, const SeaState& sea, const DesignOptions& options, bool full) {
   const TransferFunction h = d.transfer_function(options.zeta);
   d.stable = h.stability() == Stability::stable;
   d.J = cost(h, sea, options.cost);
   d.errors = errors_at_cost_frequencies(h, sea, options.cost);
   const VarianceResult analytic = noise_variance(h, sea.sigma2, VarianceMethod::analytic);
-  const VarianceResult lyapunov = noise_variance(h, sea.sigma2, VarianceMethod::lyapunov);
   d.noise_std_m = analytic.ok() ? std::sqrt(analytic.value) : INFINITY;
   const VarianceResult drift = drift_variance(h, sea.drift_m2_s5, VarianceMethod::analytic);
   d.drift_std_m = drift.ok() ? std::sqrt(drift.value) : INFINITY;
+  d.variance_check_rel_diff = NAN;
+  d.settling_time_s = NAN;
+  if (!full) return;
+  const VarianceResult lyapunov = noise_variance(h, sea.sigma2, VarianceMethod::lyapunov);
   d.variance_check_rel_diff =
       analytic.ok() && lyapunov.ok() ? std::abs(analytic.value - lyapunov.value) / analytic.value : INFINITY;
   d.settling_time_s = settling_time_s(h);

@@ -56,7 +56,8 @@ struct PointDesign {
 
 // Fills J, errors, noise (cross-checked), settling and stability of a design whose
 // family and parameters are set.
-void evaluate_design(Design& d, const SeaState& sea, const DesignOptions& options);
+// `full` = false skips the two costly checks (Lyapunov cross-check, settling time), leaving NaN.
+void evaluate_design(Design& d, const SeaState& sea, const DesignOptions& options, bool full = true);
 
 // J of the standard design alone (no settling time, no variance cross-check): the
 // optimizers' scale, so they see O(1) values.

@@ -8,7 +8,6 @@
 #include <sstream>
 #include <unsupported/Eigen/AutoDiff>
 
-#include "core/step_response.h"
 #include "laws/drift.h"
 #include "laws/lead_lag.h"
 #include "laws/numeric.h"
@@ -181,20 +180,11 @@ SpectralDesigns spectral_designs_from(const SpectralSea& sea, const SeaState& po
     return LeadLagFilter{wc, vw.v, vw.w_rad_s, options.zeta};
   };
   SpectralDesigns out;
-  // J (31), errors, noise and drift as for every design; the settling time (an ODE run of
-  // 40 000 samples, most of a point's cost) only for pole-zero, the variant a user would ship.
-  auto finish = [&](Design& d, bool settling) {
-    const TransferFunction h = d.transfer_function(options.zeta);
-    d.stable = h.stability() == Stability::stable;
-    d.J = cost(h, point, options.cost);
-    d.errors = errors_at_cost_frequencies(h, point, options.cost);
-    const VarianceResult noise = noise_variance(h, point.sigma2, VarianceMethod::analytic);
-    const VarianceResult drift = drift_variance(h, point.drift_m2_s5, VarianceMethod::analytic);
-    d.noise_std_m = noise.ok() ? std::sqrt(noise.value) : INFINITY;
-    d.drift_std_m = drift.ok() ? std::sqrt(drift.value) : INFINITY;
-    d.variance_check_rel_diff = NAN;
-    d.settling_time_s = settling ? settling_time_s(h) : NAN;
-    d.spectral_rms_m = std::sqrt(error_of(h));
+  // The settling time and the Lyapunov cross-check (an ODE run of 40 000 samples, most of a
+  // point's cost) only for pole-zero, the variant a user would ship.
+  auto finish = [&](Design& d, bool full) {
+    evaluate_design(d, point, options, full);
+    d.spectral_rms_m = std::sqrt(error_of(d.transfer_function(options.zeta)));
     d.note = "minimizes the spectrum-weighted error (spectral_cost.h)";
   };
   // A log scan of the cutoff's range, then Brent around the best: fewer points than

@@ -1,5 +1,7 @@
 #include "sim/scenario.h"
 
+#include "core/units.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -21,8 +23,7 @@ VesselResponse supply_vessel() { return {true, 8.0, 0.4}; }
 // turn-on bias, 16-bit samples over ±4 g.
 ImuModel industrial_mems() {
   ImuModel imu;
-  const double density = 150e-6 * imu.gravity_m_s2;
-  imu.sigma2_m2_s3 = density * density / 2.0;
+  imu.sigma2_m2_s3 = units::sigma2_from_density_ug_per_sqrt_hz(150.0);
   imu.bias_m_s2 = 0.02;
   imu.quantization_m_s2 = 8.0 * imu.gravity_m_s2 / 65536.0;
   return imu;
@@ -34,10 +35,9 @@ ImuModel industrial_mems() {
 // scale error, 24-bit samples over ±8 g.
 ImuModel good_mems() {
   ImuModel imu;
-  const double density = 60e-6 * imu.gravity_m_s2;
-  imu.sigma2_m2_s3 = density * density / 2.0;
-  imu.bias_m_s2 = 3e-3 * imu.gravity_m_s2;
-  imu.bias_random_walk_m2_s5 = 3.0 * std::pow(15e-6 * imu.gravity_m_s2, 2) / 100.0;
+  imu.sigma2_m2_s3 = units::sigma2_from_density_ug_per_sqrt_hz(60.0);
+  imu.bias_m_s2 = 3e-3 * units::standard_gravity_m_s2;
+  imu.bias_random_walk_m2_s5 = units::bias_random_walk_from_instability(15e-6 * units::standard_gravity_m_s2, 100.0);
   imu.scale_error = 1e-3;
   imu.quantization_m_s2 = 16.0 * imu.gravity_m_s2 / 16777216.0;
   return imu;
@@ -47,10 +47,9 @@ ImuModel good_mems() {
 // 20 µg/√Hz, a 0.5 mg turn-on bias, bias instability 5 µg read at 300 s, 100 ppm scale error.
 ImuModel fog_class() {
   ImuModel imu;
-  const double density = 20e-6 * imu.gravity_m_s2;
-  imu.sigma2_m2_s3 = density * density / 2.0;
-  imu.bias_m_s2 = 0.5e-3 * imu.gravity_m_s2;
-  imu.bias_random_walk_m2_s5 = 3.0 * std::pow(5e-6 * imu.gravity_m_s2, 2) / 300.0;
+  imu.sigma2_m2_s3 = units::sigma2_from_density_ug_per_sqrt_hz(20.0);
+  imu.bias_m_s2 = 0.5e-3 * units::standard_gravity_m_s2;
+  imu.bias_random_walk_m2_s5 = units::bias_random_walk_from_instability(5e-6 * units::standard_gravity_m_s2, 300.0);
   imu.scale_error = 1e-4;
   return imu;
 }
