@@ -23,6 +23,7 @@ test: build
 
 tables: build
 	@$(BUILD_DIR)/bin/heavekit sweep --config tables/default.json --out tables --jobs $(JOBS)
+	@$(BUILD_DIR)/bin/heavekit sweep-higher-order --config tables/default.json --out tables --jobs $(JOBS)
 
 test-sanitize: deps
 	@cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHEAVEKIT_SANITIZE=ON -DHEAVEKIT_WERROR=$(WERROR) -DHEAVEKIT_BENCHMARKS=OFF > /dev/null

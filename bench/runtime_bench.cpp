@@ -10,6 +10,17 @@
 namespace {
 using namespace heavekit::runtime;
 
+// A precomputed wave (no libm call inside the timed loop). Not an alternating ±u: the
+// filters' states decay towards denormals on it, and the timings with them (2-3×).
+const std::vector<double>& wave_input() {
+  static const std::vector<double> input = [] {
+    std::vector<double> v(1 << 16);
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = -1.2 * std::sin(0.63 * 0.01 * double(k));
+    return v;
+  }();
+  return input;
+}
+
 template <class T>
 void BM_DiscreteHeaveFilterStep(benchmark::State& state) {
   FilterDesign<T> d;
@@ -20,14 +31,33 @@ void BM_DiscreteHeaveFilterStep(benchmark::State& state) {
   d.pole_rad_s = T(-0.025);
   const FilterCoefficients<T> c = make_coefficients(d, T(0.01), T(0.63));
   DiscreteHeaveFilter<T> f;
-  T u = T(0.1);
-  for (auto _ : state) {
-    u = -u;  // data dependence without a libm call in the loop
-    benchmark::DoNotOptimize(f.step(c, u));
-  }
+  const auto& input = wave_input();
+  std::size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(f.step(c, T(input[k++ & 0xffff])));
 }
 BENCHMARK_TEMPLATE(BM_DiscreteHeaveFilterStep, double);
 BENCHMARK_TEMPLATE(BM_DiscreteHeaveFilterStep, float);
+
+// The higher-order family (order 8: two more sections than pole-zero's first order);
+// the ratio to BM_DiscreteHeaveFilterStep is its runtime cost (docs/limit.md).
+template <class T>
+void BM_HigherOrderFilterStep(benchmark::State& state) {
+  FilterDesign<T> d;
+  d.family = FilterFamily::higher_order;
+  d.pole_pairs = 4;
+  const T w[4] = {T(0.03), T(0.1), T(0.21), T(0.3)}, z[4] = {T(1), T(0.6), T(0.3), T(0.1)};
+  for (int k = 0; k < 4; ++k) d.pole_omega_rad_s[k] = w[k], d.pole_zeta[k] = z[k];
+  d.zero_c_rad_s[0] = T(0.08), d.zero_d_rad2_s2[0] = T(0.12);
+  d.zero_c_rad_s[1] = T(0.2), d.zero_d_rad2_s2[1] = T(0.01);
+  d.omega_c_rad_s = T(0.1);
+  const FilterCoefficients<T> c = make_coefficients(d, T(0.01), T(0.63));
+  DiscreteHeaveFilter<T> f;
+  const auto& input = wave_input();
+  std::size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(f.step(c, T(input[k++ & 0xffff])));
+}
+BENCHMARK_TEMPLATE(BM_HigherOrderFilterStep, double);
+BENCHMARK_TEMPLATE(BM_HigherOrderFilterStep, float);
 
 void BM_MakeCoefficients(benchmark::State& state) {
   FilterDesign<double> d;
@@ -47,16 +77,6 @@ BENCHMARK(BM_MakeCoefficients);
 namespace {
 // The sea-state estimator's per-sample cost at 100 Hz, amortized over its FFTs (one
 // 2048-point FFT every 64 decimated samples, i.e. every 1600 input samples).
-// A precomputed input (no libm call inside the timed loop, like the bare cascade's).
-const std::vector<double>& wave_input() {
-  static const std::vector<double> input = [] {
-    std::vector<double> v(1 << 16);
-    for (std::size_t k = 0; k < v.size(); ++k) v[k] = -1.2 * std::sin(0.63 * 0.01 * double(k));
-    return v;
-  }();
-  return input;
-}
-
 void BM_SeaStateEstimatorAdd(benchmark::State& state) {
   static heavekit::runtime::SeaStateEstimator<double> estimator;
   const auto& input = wave_input();
@@ -66,6 +86,7 @@ void BM_SeaStateEstimatorAdd(benchmark::State& state) {
 BENCHMARK(BM_SeaStateEstimatorAdd)->Iterations(3200000);
 }  // namespace
 
+#include "../tables/heave_higher_order.hpp"
 #include "../tables/heave_tables.hpp"
 #include "heavekit/runtime/adaptive_heave_filter.h"
 
@@ -80,4 +101,24 @@ void BM_AdaptiveHeaveFilterStep(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(filter.step(9.80665 + input[k++ & 0xffff]));
 }
 BENCHMARK(BM_AdaptiveHeaveFilterStep)->Iterations(3200000);
+}  // namespace
+
+namespace {
+// The same with the higher-order family (its table attached), on the same input.
+void BM_AdaptiveHigherOrderStep(benchmark::State& state) {
+  using namespace heavekit::runtime;
+  static const HigherOrderTableView higher = view_of_higher_order<heavekit::tables::higher_order::Table>();
+  static const DesignTableView view = [] {
+    DesignTableView v = view_of<heavekit::tables::Table>();
+    v.higher_order = &higher;
+    return v;
+  }();
+  AdaptiveOptions<double> options;
+  options.family = FilterFamily::higher_order;
+  static AdaptiveHeaveFilter<double> filter(view, options);
+  const auto& input = wave_input();
+  std::size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(filter.step(9.80665 + input[k++ & 0xffff]));
+}
+BENCHMARK(BM_AdaptiveHigherOrderStep)->Iterations(3200000);
 }  // namespace

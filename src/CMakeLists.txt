@@ -29,6 +29,9 @@ add_library(heavekit_design STATIC
   io/sha256.cpp
   sweep/config.cpp
   sweep/runner.cpp
+  sweep/higher_order_sweep.cpp
+  codegen/cpp_emit.cpp
+  codegen/higher_order_writer.cpp
   codegen/table_writer.cpp
   codegen/table_reader.cpp
   sea/synthesis.cpp

@@ -9,34 +9,16 @@
 #include "heavekit/runtime/design_table.h"
 #include "heavekit/runtime/discrete_filter.h"
 #include "heavekit/runtime/fft.h"
+#include "discrete_response.h"
 #include "test_support.h"
 
 using namespace heavekit;
 using runtime::FilterDesign;
 using runtime::FilterFamily;
 using cd = std::complex<double>;
+using heavekit::test::discrete_response;
 
 namespace {
-
-// Exact frequency response of the discrete cascade at z = e^{iωTs}.
-cd discrete_response(const runtime::FilterCoefficients<double>& c, double omega, double ts) {
-  const cd z = std::exp(cd(0.0, omega * ts));
-  // Section x(z) = (zI − I − M)⁻¹ N (1 + z) u(z), 2×2.
-  auto section = [&](const runtime::Section2<double>& s, cd& x1, cd& x2, cd u) {
-    const cd a11 = z - 1.0 - s.m11, a12 = -s.m12, a21 = -s.m21, a22 = z - 1.0 - s.m22;
-    const cd det = a11 * a22 - a12 * a21, r1 = s.n1 * (1.0 + z) * u, r2 = s.n2 * (1.0 + z) * u;
-    x1 = (a22 * r1 - a12 * r2) / det;
-    x2 = (-a21 * r1 + a11 * r2) / det;
-  };
-  cd l, b;
-  section(c.svf, l, b, 1.0);
-  const cd e = 1.0 - l - 2.0 * c.zeta * b + c.displaced * b;
-  const cd q = c.q_n * (1.0 + z) * e / (z - 1.0 - c.q_m);
-  const cd f = c.fo_gain * e + c.fo_q * q;
-  cd x, v;
-  section(c.position, x, v, f);
-  return x;
-}
 
 struct Case {
   FilterDesign<double> runtime;
@@ -184,6 +166,7 @@ TEST_CASE("interpolated designs from the committed tables are stable in every ce
             case FilterFamily::standard: h = transfer_function(StandardFilter{d.omega_c_rad_s}); break;
             case FilterFamily::lead_lag: h = transfer_function(LeadLagFilter{d.omega_c_rad_s, d.v, d.w_rad_s}); break;
             case FilterFamily::zero_displacement: h = transfer_function(ZeroDisplacementFilter{d.omega_c_rad_s, d.a_rad_s}); break;
+            case FilterFamily::higher_order:  // not in this table (tests/higher_order_test.cpp)
             case FilterFamily::pole_zero:
               h = transfer_function(PoleZeroFilter{d.omega_c_rad_s, d.gain, d.zero_rad_s, d.pole_rad_s});
               break;
@@ -221,6 +204,7 @@ TransferFunction continuous(const FilterDesign<double>& d) {
     case FilterFamily::standard: return transfer_function(StandardFilter{d.omega_c_rad_s});
     case FilterFamily::lead_lag: return transfer_function(LeadLagFilter{d.omega_c_rad_s, d.v, d.w_rad_s});
     case FilterFamily::zero_displacement: return transfer_function(ZeroDisplacementFilter{d.omega_c_rad_s, d.a_rad_s});
+    case FilterFamily::higher_order:  // not in this table (tests/higher_order_test.cpp)
     case FilterFamily::pole_zero: break;
   }
   return transfer_function(PoleZeroFilter{d.omega_c_rad_s, d.gain, d.zero_rad_s, d.pole_rad_s});

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "../tables/heave_higher_order.hpp"
 #include "../tables/heave_tables.hpp"
 #include "heavekit/runtime/design_table.h"
 #include "heavekit/runtime/adaptive_heave_filter.h"
@@ -37,22 +38,37 @@ bool run_one(const char* name) {
   namespace ht = heavekit::tables;
   counting = true;
   allocations = 0;
-  const runtime::DesignTableView view = runtime::view_of<ht::Table>();
+  runtime::DesignTableView view = runtime::view_of<ht::Table>();
+  static const runtime::HigherOrderTableView higher = runtime::view_of_higher_order<ht::higher_order::Table>();
+  view.higher_order = &higher;
   runtime::DiscreteHeaveFilter<T> filter;
   runtime::SeaStateOptions<T> sea_options;
   static runtime::SeaStateEstimator<T> estimator;  // ~57 kB of fixed storage: static, not on the stack
   estimator = runtime::SeaStateEstimator<T>(sea_options);
   static runtime::AdaptiveHeaveFilter<T> adaptive(view, runtime::AdaptiveOptions<T>{});
   adaptive = runtime::AdaptiveHeaveFilter<T>(view, runtime::AdaptiveOptions<T>{});
+  runtime::AdaptiveOptions<T> higher_options;
+  higher_options.family = runtime::FilterFamily::higher_order;
+  static runtime::AdaptiveHeaveFilter<T> adaptive_higher(view, higher_options);
+  adaptive_higher = runtime::AdaptiveHeaveFilter<T>(view, higher_options);
+  runtime::FilterCoefficients<T> ch = runtime::make_coefficients(runtime::FilterDesign<T>{}, T(0.01), T(0.63));
+  runtime::DiscreteHeaveFilter<T> filter_higher;
   runtime::FilterCoefficients<T> c = runtime::make_coefficients(runtime::FilterDesign<T>{}, T(0.01), T(0.63));
   T worst = T(0);
   bool finite = true;
+  runtime::FilterDesign<T> last_higher;
   for (int k = 0; k < 200000; ++k) {
     if (k % 1000 == 0) {  // re-design every 10 s, as the adaptive loop does
       const T wp = T(0.5) + T(0.3) * T(std::sin(k * 1e-5));
       const auto looked_up = runtime::lookup_design(view, runtime::FilterFamily::pole_zero, wp, T(2.0), T(1e-4));
       c = runtime::make_coefficients(looked_up.design, T(0.01), wp);
       if (!c.valid) finite = false;
+      const auto higher_design = runtime::lookup_design(view, runtime::FilterFamily::higher_order, wp, T(2.0), T(1e-4));
+      const auto next = runtime::make_coefficients(higher_design.design, T(0.01), wp);
+      if (!next.valid) finite = false;
+      filter_higher.retune(last_higher, higher_design.design, next, wp);
+      last_higher = higher_design.design;
+      ch = next;
     }
     const T u = T(-2.0 * 0.4 * std::sin(0.63 * k * 0.01));
     estimator.add(u);
@@ -63,6 +79,9 @@ bool run_one(const char* name) {
     if (k == 120000) a_z += T(20);
     const auto adapted = adaptive.step(a_z);
     finite = finite && std::isfinite(adapted.heave_m);
+    const auto adapted_higher = adaptive_higher.step(a_z);
+    finite = finite && std::isfinite(adapted_higher.heave_m) && !(adapted_higher.status & runtime::heave_design_refused);
+    finite = finite && std::isfinite(filter_higher.step(ch, u).heave_m);
     const auto out = filter.step(c, u);
     worst = std::fmax(worst, std::fabs(out.heave_m));
     finite = finite && std::isfinite(out.heave_m);

@@ -106,7 +106,12 @@ TEST_CASE("replay on the model-test record (Froude 1:25): gravity detected, ever
     // The camera's lag (README of the data: tens of ms at model scale, ×5 here).
     CHECK(x["best_lag_s"].get<double>() > 0.0);
     CHECK(x["best_lag_s"].get<double>() < 0.5);
+    // Against the causal limit for the reference's own spectrum: far above it, as the
+    // yardstick is (sensor and reference disagree by more than the limit allows).
+    CHECK(x["rms_over_causal_limit"].get<double>() == Approx(x["rms_m"].get<double>() / j["causal_limit"]["causal_rms_m"].get<double>()));
+    CHECK(x["rms_over_causal_limit"].get<double>() > 1.0);
   }
+  CHECK(j["causal_limit"]["sea"] == "the reference heave's Welch spectrum");
 }
 
 TEST_CASE("the zero-phase yardstick matches NumPy's on the trimmed record") {

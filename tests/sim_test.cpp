@@ -5,10 +5,12 @@
 #include <numeric>
 
 #include "../tables/heave_tables.hpp"
+#include "codegen/higher_order_writer.h"
 #include "codegen/table_reader.h"
 #include "heavekit/runtime/adaptive_heave_filter.h"
 #include "io/atomic_file.h"
 #include "sim/evaluation.h"
+#include "sim/offline.h"
 #include "sim/scenario.h"
 
 using namespace heavekit;
@@ -33,6 +35,16 @@ const codegen::LoadedTables& json_tables() {
   static const codegen::LoadedTables t =
       codegen::load_tables(io::read_file(std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json"), "heave_tables.json");
   return t;
+}
+
+// The tables' view with the higher-order family's table attached.
+runtime::DesignTableView view_with_higher_order() {
+  static const codegen::LoadedHigherOrder h = codegen::load_higher_order(
+      io::read_file(std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json"), "heave_higher_order.json");
+  static const runtime::HigherOrderTableView higher = h.columns.view();
+  runtime::DesignTableView v = json_tables().view();
+  v.higher_order = &higher;
+  return v;
 }
 
 struct ScenarioResult {
@@ -361,4 +373,84 @@ TEST_CASE("constant-bias: the adaptive spectral pole-zero variant is within 3× 
   CHECK(s.settled);
   CHECK(s.rms_m <= 3.0 * limit);
   CHECK(s.rms_m < r.of(Family::pole_zero).rms_m);
+}
+
+TEST_CASE("constant-bias: the higher-order family is within 2× the causal limit, adaptive and fixed, and beats the spectral pole-zero") {
+  const sim::Scenario scenario = sim::scenario("constant-bias");
+  const sim::Trial trial = sim::run_trial(scenario);
+  const double limit = limit::causal_limit(sim::limit_options(scenario)).causal_rms_m;
+  for (bool adaptive : {true, false}) {
+    sim::RunOptions o;
+    o.sigma2_m2_s3 = scenario.imu.sigma2_m2_s3;
+    o.adaptive = adaptive;
+    if (!adaptive) {  // fixed designs for the true heave sea state, as `simulate --fixed`
+      const sim::HeaveTruth truth = sim::heave_truth(scenario.sea, scenario.vessel, scenario.band_low_rad_s(), scenario.band_high_rad_s());
+      o.nominal_omega_p_rad_s = truth.omega_p_rad_s;
+      o.nominal_amplitude_m = truth.amplitude_m;
+    }
+    o.families = {};
+    o.spectral_families = {Family::pole_zero};
+    o.higher_order = true;
+    const auto runs = sim::run_filters(view_with_higher_order(), trial.accelerometer_m_s2, scenario.sample_rate_hz, o);
+    REQUIRE(runs.size() == 2);
+    REQUIRE(runs[1].name() == "higher_order");
+    const sim::Score pole_zero = sim::score(runs[0], trial.truth.heave_m, scenario.sample_rate_hz);
+    const sim::Score higher = sim::score(runs[1], trial.truth.heave_m, scenario.sample_rate_hz);
+    WARN((adaptive ? "adaptive" : "fixed") << ": higher order " << higher.rms_m / limit << "× the limit, spectral pole-zero "
+                                           << pole_zero.rms_m / limit << "×");
+    CHECK(higher.settled);
+    CHECK(higher.rms_m <= 2.0 * limit);
+    CHECK(higher.rms_m < pole_zero.rms_m);
+    std::size_t refused = 0;
+    for (unsigned st : runs[1].status) refused += (st & runtime::heave_design_refused) != 0;
+    CHECK(refused == 0);
+  }
+}
+
+TEST_CASE("bimodal sea: the higher order's fixed design is within 2× the limit; adapting to one peak it loses, boundedly") {
+  const sim::Scenario scenario = sim::scenario("bimodal");
+  const sim::Trial trial = sim::run_trial(scenario);
+  const double limit = limit::causal_limit(sim::limit_options(scenario)).causal_rms_m;
+  double largest = 0.0;
+  for (double x : trial.truth.heave_m) largest = std::max(largest, std::fabs(x));
+  double multiple[2] = {0.0, 0.0};
+  for (bool adaptive : {true, false}) {
+    sim::RunOptions o;
+    o.sigma2_m2_s3 = scenario.imu.sigma2_m2_s3;
+    o.adaptive = adaptive;
+    if (!adaptive) {
+      const sim::HeaveTruth truth = sim::heave_truth(scenario.sea, scenario.vessel, scenario.band_low_rad_s(), scenario.band_high_rad_s());
+      o.nominal_omega_p_rad_s = truth.omega_p_rad_s;
+      o.nominal_amplitude_m = truth.amplitude_m;
+    }
+    o.families = {};
+    o.higher_order = true;
+    const auto runs = sim::run_filters(view_with_higher_order(), trial.accelerometer_m_s2, scenario.sample_rate_hz, o);
+    const sim::Score s = sim::score(runs[0], trial.truth.heave_m, scenario.sample_rate_hz);
+    CHECK(s.settled);
+    multiple[adaptive] = s.rms_m / limit;
+    double worst = 0.0;
+    for (std::size_t k = static_cast<std::size_t>(s.settling_time_s * scenario.sample_rate_hz); k < runs[0].heave_m.size(); ++k)
+      worst = std::max(worst, std::fabs(runs[0].heave_m[k]));
+    CHECK(worst < 2.0 * largest + 0.1);
+  }
+  WARN("bimodal: higher order " << multiple[1] << "× the limit adaptive, " << multiple[0] << "× fixed");
+  CHECK(multiple[0] <= 2.0);
+  // The tables assume one JONSWAP peak; locked on the wind sea's, the design's error gain
+  // of up to 2.5 below the band meets the swell (docs/limit.md).
+  CHECK(multiple[1] > multiple[0]);
+}
+
+TEST_CASE("a record's Welch spectrum holds its variance, and the limit from it is the limit from the true spectrum") {
+  const sim::Scenario scenario = sim::scenario("constant-bias");
+  const sim::Trial trial = sim::run_trial(scenario);
+  const sim::RecordSpectrum w = sim::welch_heave_spectrum(trial.truth.heave_m, scenario.sample_rate_hz);
+  double sum = 0.0;
+  for (double d : w.density_m2_s) sum += d * (w.omega_rad_s[1] - w.omega_rad_s[0]);
+  CHECK(sum == Approx(variance(trial.truth.heave_m)).epsilon(0.02));  // Parseval, Hann-windowed Welch
+  CHECK(w.peak_rad_s == Approx(0.63).epsilon(0.08));
+  const double from_record = limit::causal_limit(sim::limit_options_from_reference(w, scenario.imu.sigma2_m2_s3)).causal_rms_m;
+  const double from_truth = limit::causal_limit(sim::limit_options(scenario)).causal_rms_m;
+  WARN("causal limit from the record's Welch spectrum " << from_record << " m, from the true spectrum " << from_truth << " m");
+  CHECK(from_record == Approx(from_truth).epsilon(0.05));
 }

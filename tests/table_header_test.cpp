@@ -1,7 +1,8 @@
-// The committed header compiles alone under -Wall -Wextra -Wpedantic -Werror (set for this
+// The committed headers compile together under -Wall -Wextra -Wpedantic -Werror (set for this
 // target in tests/CMakeLists.txt), and its tables interpolate to designs within 1 % of
 // a direct optimization at off-grid sea states where a heave filter is useful.
 #include "../tables/heave_tables.hpp"
+#include "../tables/heave_higher_order.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -14,6 +15,8 @@ static_assert(ht::point_count == ht::omega_p_count * ht::amplitude_count * ht::s
 static_assert(ht::pole_zero_gain.size() == ht::point_count);
 static_assert(ht::omega_p_rad_s.front() <= 0.25 && ht::omega_p_rad_s.back() >= 2.1, "periods 3 to 25 s");
 static_assert(ht::amplitude_m.front() <= 0.1 && ht::amplitude_m.back() >= 8.0, "amplitudes 0.1 to 8 m");
+static_assert(ht::higher_order::gain.size() == ht::higher_order::noise_number.size() * ht::higher_order::drift_number.size());
+static_assert(ht::higher_order::drift_m2_s5 == ht::drift_m2_s5, "both tables for the same sensor");
 static_assert(ht::sigma2_m2_s3.front() <= 1e-7 && ht::sigma2_m2_s3.back() >= 1e-2, "good and poor IMUs");
 
 TEST_CASE("multilinear interpolation of the committed tables costs under 1 % of J where the filter is useful") {

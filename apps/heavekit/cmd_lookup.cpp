@@ -1,13 +1,17 @@
 // heavekit lookup: what the runtime would use at a sea state, through the runtime's own
 // table lookup (heavekit/runtime/design_table.h) on a table JSON written by the sweep.
+#include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "codegen/design_json.h"
+#include "codegen/higher_order_writer.h"
 #include "codegen/table_reader.h"
 #include "commands.h"
 #include "design_options_cli.h"
 #include "heavekit/runtime/design_table.h"
 #include "io/atomic_file.h"
+#include "sweep/higher_order_sweep.h"
 
 namespace heavekit::cli {
 namespace {
@@ -31,6 +35,7 @@ Command add_lookup_command(CLI::App& root) {
   struct Options {
     DesignCli design;
     std::string tables = "tables/heave_tables.json";
+    std::string higher_order_tables = "tables/heave_higher_order.json";
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
@@ -38,8 +43,11 @@ Command add_lookup_command(CLI::App& root) {
       "lookup", "The designs the runtime interpolates from the compiled-in tables at one sea state, and their J");
   opt->design.add_sea_state(*app);
   app->add_option("--tables", opt->tables, "table JSON written by `heavekit sweep`")->capture_default_str();
+  auto* higher = app->add_option("--higher-order-tables", opt->higher_order_tables,
+                                 "the higher-order family's table JSON (skipped when the default is absent)")
+                     ->capture_default_str();
   app->add_flag("--json", opt->json, "print JSON (the shape of optimize --json, plus status)");
-  auto run = [opt]() {
+  auto run = [opt, higher]() {
     opt->design.finalize();
     const codegen::LoadedTables tables = codegen::load_tables(io::read_file(opt->tables), opt->tables);
     design::SeaState sea = opt->design.sea;
@@ -60,13 +68,40 @@ Command add_lookup_command(CLI::App& root) {
         j["families"][(spectral ? "spectral_" : "") + std::string(json_name(f))] = codegen::to_json(d);
       }
     }
+    std::string extra;
+    if (higher->count() || std::filesystem::exists(opt->higher_order_tables)) {
+      const codegen::LoadedHigherOrder t = codegen::load_higher_order(io::read_file(opt->higher_order_tables), opt->higher_order_tables);
+      runtime::DesignTableView with = view;
+      const runtime::HigherOrderTableView ho = t.columns.view();
+      with.higher_order = &ho;
+      const auto looked_up = runtime::lookup_design(with, runtime::FilterFamily::higher_order, sea.omega_p_rad_s,
+                                                    sea.amplitude_m, sea.sigma2);
+      const design::HigherOrderFilter f = sweep::filter_of(looked_up.design);
+      const design::SpectralSea spectral = design::table_point_sea(sea, opt->design.options.lead_lag.jonswap_gamma);
+      const design::SpectralError e = design::spectral_error(f.transfer_function(), spectral);
+      j["higher_order"] = {{"order", f.order()},
+                           {"gain", f.gain},
+                           {"pole_omega_rad_s", f.pole_omega_rad_s},
+                           {"pole_zeta", f.pole_zeta},
+                           {"zero_c_rad_s", f.zero_c_rad_s},
+                           {"zero_d_rad2_s2", f.zero_d_rad2_s2},
+                           {"settling_scale_omega_c_rad_s", looked_up.design.omega_c_rad_s},
+                           {"spectral_rms_m", e.ok ? std::sqrt(e.total_m2()) : NAN},
+                           {"lookup", "nearest (ν, β) grid point, frequencies scaled by ωp"},
+                           {"tables", t.generated}};
+      std::ostringstream text;
+      text << "higher order " << f.order() << " (nearest table point): spectral rms " << std::sqrt(e.total_m2())
+           << " m on the point's JONSWAP sea; pole pairs (ω rad/s, ζ):";
+      for (std::size_t k = 0; k < f.pole_omega_rad_s.size(); ++k) text << " (" << f.pole_omega_rad_s[k] << ", " << f.pole_zeta[k] << ")";
+      extra = text.str() + "\n";
+    }
     j["status"] = nlohmann::json::array();
     if (status == runtime::lookup_ok) j["status"].push_back("ok");
     if (status & runtime::omega_p_out_of_range) j["status"].push_back("omega_p_out_of_range");
     if (status & runtime::amplitude_out_of_range) j["status"].push_back("amplitude_out_of_range");
     if (status & runtime::sigma2_out_of_range) j["status"].push_back("sigma2_out_of_range");
     j["tables"] = tables.generated;
-    std::cout << (opt->json ? j.dump(2) + "\n" : design_table(j) + "status: " + j["status"].dump() + "\n");
+    std::cout << (opt->json ? j.dump(2) + "\n" : design_table(j) + extra + "status: " + j["status"].dump() + "\n");
     return 0;
   };
   return {app, run};

@@ -23,6 +23,7 @@ struct ReplayOptions {
   bool gravity_included = false, gravity_removed = false;
   double time_scale = 1.0, length_scale = 1.0, reference_delay_s = 0.0;
   std::optional<double> sigma2, noise_density, omega_p, amplitude;
+  bool no_limit = false;
   EvaluationCli evaluation;
 };
 
@@ -54,6 +55,7 @@ Command add_replay_command(CLI::App& root) {
   app->add_option("--omega-p", o->omega_p, "nominal ωp [rad/s]: the fixed design's, the estimator's start (--fixed needs it)")
       ->check(finite_in(0.01, 10));
   app->add_option("--amplitude", o->amplitude, "nominal Ap [m] (--fixed needs it)")->check(finite_in(1e-4, 100));
+  app->add_flag("--no-limit", o->no_limit, "skip the causal limit for the reference's spectrum and the scores against it");
   o->evaluation.estimator_window = 0;  // 0: chosen from the record's length
   o->evaluation.add_to(*app, "--series");
   app->get_option("--estimator-window")
@@ -109,6 +111,13 @@ Command add_replay_command(CLI::App& root) {
     const double peak = o->omega_p ? *o->omega_p : sim::dominant_frequency(motion, rate, 0.15);
     const std::vector<double> yardstick = sim::zero_phase_heave(motion, rate, 0.5 * peak, 2.0 * peak);
     nlohmann::json report = evaluate(o->evaluation, options, accel, reference, rate, true, yardstick);
+    if (!o->no_limit) {
+      // The best causal linear estimator had it known the reference heave's spectrum (Welch)
+      // and the σn² the designs assume: an optimistic limit (the sensor's other errors aside).
+      const sim::RecordSpectrum spectrum = sim::welch_heave_spectrum(reference, rate);
+      add_causal_limit(report, sim::limit_options_from_reference(spectrum, options.sigma2_m2_s3),
+                       "the reference heave's Welch spectrum");
+    }
     report["record"] = {{"file", o->csv},
                         {"accel_columns", accel_columns},
                         {"reference_column", o->reference_col},

@@ -142,16 +142,7 @@ Command add_simulate_command(CLI::App& root) {
     if (s.name == "paper-table1") report["paper_table1"] = sim::paper_table1();
     if (!o->no_limit) {
       // Scores against the best causal linear estimator for this sea and sensor (limit/wiener.h).
-      const limit::LimitResult lim = limit::causal_limit(sim::limit_options(s));
-      report["causal_limit"] = {{"causal_rms_m", lim.causal_rms_m},
-                                {"noncausal_rms_m", lim.noncausal_rms_m},
-                                {"sea", s.changes.empty() ? "the scenario's sea" : "the sea after the last change"},
-                                {"assumes", "the heave spectrum, σn² and an unknown constant bias; not the bias walk, "
-                                            "scale error or quantization"}};
-      for (auto& [name, f] : report["filters"].items()) {
-        (void)name;
-        if (!f["rms_m"].is_null()) f["rms_over_causal_limit"] = f["rms_m"].get<double>() / lim.causal_rms_m;
-      }
+      add_causal_limit(report, sim::limit_options(s), s.changes.empty() ? "the scenario's sea" : "the sea after the last change");
     }
     report["run"]["synthesis_s"] = synthesis_s;
     report["run"]["filters_s"] = filters_s;

@@ -9,10 +9,12 @@
 #include <thread>
 #include <sstream>
 
+#include "codegen/higher_order_writer.h"
 #include "codegen/table_writer.h"
 #include "commands.h"
 #include "io/atomic_file.h"
 #include "sweep/config.h"
+#include "sweep/higher_order_sweep.h"
 
 namespace heavekit::cli {
 namespace {
@@ -159,6 +161,51 @@ Command add_merge_command(CLI::App& root) {
         throw std::invalid_argument("merge: grid point " + std::to_string(i) + " is in none of the shards (missing a shard?)");
     prepare_out_dir(opt->out);
     write_tables(config, result, opt->out, 0.0);
+    return 0;
+  };
+  return {app, run};
+}
+
+Command add_sweep_higher_order_command(CLI::App& root) {
+  struct Options {
+    std::string config, out;
+    int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    bool quiet = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* app = root.add_subcommand(
+      "sweep-higher-order", "Design the higher-order family over its dimensionless grid (the config's higher_order section)");
+  app->add_option("--config", opt->config, "sweep configuration (JSON), e.g. tables/default.json")->required();
+  app->add_option("--out", opt->out, "output folder")->required();
+  app->add_option("--jobs", opt->jobs, "threads (output is identical whatever the number)")->capture_default_str();
+  app->add_flag("--quiet", opt->quiet, "no progress output");
+  auto run = [opt]() {
+    const sweep::SweepConfig config = load_config(opt->config);
+    if (opt->jobs < 1 || opt->jobs > 1024) throw std::invalid_argument("--jobs must be in [1, 1024], got " + std::to_string(opt->jobs));
+    sweep::noise_number_axis(config);  // the section's checks, before any work
+    prepare_out_dir(opt->out);
+    const auto start = Clock::now();
+    const sweep::HigherOrderSweepResult r = sweep::run_higher_order_sweep(config, opt->jobs, progress_reporter(opt->quiet));
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    const sweep::HigherOrderSection& h = *config.higher_order;
+    io::write_files_atomically({{opt->out + "/" + h.json, codegen::higher_order_json(config, r)},
+                                {opt->out + "/" + h.header, codegen::higher_order_header(config, r)}});
+    double best = INFINITY, worst = 0.0;
+    for (const sweep::HigherOrderPoint& p : r.points) {
+      best = std::min(best, p.rms_over_amplitude / p.start_rms_over_amplitude);
+      worst = std::max(worst, p.rms_over_amplitude / p.start_rms_over_amplitude);
+    }
+    const sweep::HigherOrderInterpolation& q = r.interpolation;
+    std::ostringstream out;
+    out << std::setprecision(4);
+    out << "sweep-higher-order: order " << r.order << ", " << r.points.size() << " points (" << r.noise_number.size() << " ν × "
+        << r.drift_number.size() << " β) in " << seconds << " s\n";
+    out << "  √E against the spectral pole-zero start: " << best << " to " << worst << "\n";
+    out << "  nearest-point lookup (" << q.samples << " off-grid points): E excess max " << 100 * q.max_rel_excess << " %, median "
+        << 100 * q.median_rel_excess << " %; where √E < 0.1 Ap (" << q.useful_samples << "): max "
+        << 100 * q.useful_max_rel_excess << " %, median " << 100 * q.useful_median_rel_excess << " %\n";
+    out << "  wrote " << opt->out << "/" << h.header << " and " << opt->out << "/" << h.json << "\n";
+    std::cout << out.str();
     return 0;
   };
   return {app, run};

@@ -20,6 +20,7 @@ Command add_verify_command(CLI::App& root);
 Command add_optimize_command(CLI::App& root);
 Command add_sweep_command(CLI::App& root);
 Command add_merge_command(CLI::App& root);
+Command add_sweep_higher_order_command(CLI::App& root);
 Command add_lookup_command(CLI::App& root);
 Command add_simulate_command(CLI::App& root);
 Command add_replay_command(CLI::App& root);

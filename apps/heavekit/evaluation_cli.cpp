@@ -4,6 +4,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "codegen/higher_order_writer.h"
 #include "codegen/table_reader.h"
 #include "commands.h"
 #include "io/atomic_file.h"
@@ -29,11 +30,13 @@ CLI::Validator finite_in(double lo, double hi) {
 }
 
 void EvaluationCli::add_to(CLI::App& app, const std::string& series_flag) {
-  app.add_option("--filters", filters, "comma-separated families: standard, lead-lag, zero-displacement, pole-zero, and each with spectral- (spectral-pole-zero: the variant for the spectrum-weighted error)")
+  app.add_option("--filters", filters, "comma-separated families: standard, lead-lag, zero-displacement, pole-zero, and each with spectral- (spectral-pole-zero: the variant for the spectrum-weighted error), and higher-order")
       ->capture_default_str();
   auto* fixed_flag = app.add_flag("--fixed", fixed, "fixed designs at the nominal sea state (no adaptation)");
   app.add_flag("--adaptive", "adapt the designs to the estimated sea state (the default)")->excludes(fixed_flag);
   app.add_option("--tables", tables, "table JSON written by `heavekit sweep`")->capture_default_str();
+  app.add_option("--higher-order-tables", higher_order_tables, "the higher-order family's table JSON (`heavekit sweep-higher-order`)")
+      ->capture_default_str();
   app.add_option("--estimator-window", estimator_window, "sea-state estimator window in samples at 4 Hz: 256, 512, 1024, 2048")
       ->capture_default_str();
   app.add_option("--settling-cycles", settling_cycles, "scoring starts this many 1/ωc after the filter's (re)start")
@@ -58,6 +61,11 @@ sim::RunOptions EvaluationCli::run_options() const {
   sim::RunOptions o;
   o.families.clear();
   for (const std::string& name : split_comma_list(filters, "--filters")) {
+    if (name == "higher-order") {
+      if (o.higher_order) throw std::invalid_argument("--filters names 'higher-order' twice");
+      o.higher_order = true;
+      continue;
+    }
     const bool spectral = name.rfind("spectral-", 0) == 0;
     const Family f = family_from_cli_name(spectral ? name.substr(9) : name);
     std::vector<Family>& list = spectral ? o.spectral_families : o.families;
@@ -71,12 +79,37 @@ sim::RunOptions EvaluationCli::run_options() const {
   return o;
 }
 
+void add_causal_limit(nlohmann::json& report, const limit::LimitOptions& options, const std::string& sea) {
+  const limit::LimitResult lim = limit::causal_limit(options);
+  report["causal_limit"] = {{"causal_rms_m", lim.causal_rms_m},
+                            {"noncausal_rms_m", lim.noncausal_rms_m},
+                            {"sea", sea},
+                            {"band_rad_s", {options.band_low_rad_s, options.band_high_rad_s}},
+                            {"assumes", "the heave spectrum, σn² and an unknown constant bias; not the bias walk, "
+                                        "scale error or quantization"}};
+  for (auto& [name, f] : report["filters"].items()) {
+    (void)name;
+    if (!f["rms_m"].is_null()) f["rms_over_causal_limit"] = f["rms_m"].get<double>() / lim.causal_rms_m;
+  }
+}
+
 nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const std::vector<double>& accelerometer,
                         const std::vector<double>& reference, double rate, bool remove_reference_mean,
                         const std::vector<double>& yardstick) {
   if (const std::string e = options.validate(); !e.empty()) throw std::invalid_argument(e);
   const codegen::LoadedTables tables = codegen::load_tables(io::read_file(cli.tables), cli.tables);
-  const std::vector<sim::FilterRun> runs = sim::run_filters(tables.view(), accelerometer, rate, options);
+  runtime::DesignTableView view = tables.view();
+  std::optional<codegen::LoadedHigherOrder> higher;
+  runtime::HigherOrderTableView higher_view;
+  if (options.higher_order) {
+    higher = codegen::load_higher_order(io::read_file(cli.higher_order_tables), cli.higher_order_tables);
+    if (higher->columns.drift_m2_s5 != tables.drift_m2_s5)
+      throw std::invalid_argument(cli.higher_order_tables + ": built for drift q = " + std::to_string(higher->columns.drift_m2_s5) +
+                                  ", the tables for " + std::to_string(tables.drift_m2_s5) + " (another sensor)");
+    higher_view = higher->columns.view();
+    view.higher_order = &higher_view;
+  }
+  const std::vector<sim::FilterRun> runs = sim::run_filters(view, accelerometer, rate, options);
   std::vector<sim::Score> scores;
   for (const auto& r : runs) scores.push_back(sim::score(r, reference, rate, remove_reference_mean));
   if (!cli.series_path.empty()) {
@@ -103,6 +136,7 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
                    {"sample_rate_hz", rate},
                    {"samples", accelerometer.size()},
                    {"tables", tables.generated}};
+  if (higher) report["run"]["higher_order_tables"] = higher->generated;
   return report;
 }
 

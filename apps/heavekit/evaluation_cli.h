@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "limit/wiener.h"
 #include "sim/evaluation.h"
 
 namespace heavekit::cli {
@@ -15,6 +16,7 @@ struct EvaluationCli {
   std::string filters = "standard,lead-lag,zero-displacement,pole-zero";
   bool fixed = false;
   std::string tables = "tables/heave_tables.json";
+  std::string higher_order_tables = "tables/heave_higher_order.json";  // read when higher-order runs
   std::size_t estimator_window = 2048;
   double settling_cycles = 16.0;
   bool json = false;
@@ -33,6 +35,10 @@ struct EvaluationCli {
 nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const std::vector<double>& accelerometer_m_s2,
                         const std::vector<double>& reference_m, double sample_rate_hz, bool remove_reference_mean,
                         const std::vector<double>& yardstick_m = {});
+
+// Adds report["causal_limit"] (limit/wiener.h for `options`, `sea` saying which sea) and
+// each filter's rms_over_causal_limit.
+void add_causal_limit(nlohmann::json& report, const limit::LimitOptions& options, const std::string& sea);
 
 // "a,b,c" -> {"a", "b", "c"}; throws std::invalid_argument naming `option` when empty.
 std::vector<std::string> split_comma_list(const std::string& text, const std::string& option);

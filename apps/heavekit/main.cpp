@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   root.require_subcommand(1);
   const std::vector<Command> commands{add_variance_command(root), add_response_command(root), add_verify_command(root), add_optimize_command(root),
                                      add_sweep_command(root),    add_merge_command(root),
+                                     add_sweep_higher_order_command(root),
                                      add_lookup_command(root),   add_simulate_command(root), add_replay_command(root),
                                      add_limit_command(root)};
   try {

@@ -10,7 +10,7 @@
 namespace heavekit::sim {
 
 std::string RunOptions::validate() const {
-  if (families.empty() && spectral_families.empty()) return "filters: at least one family is needed";
+  if (families.empty() && spectral_families.empty() && !higher_order) return "filters: at least one family is needed";
   if (!(sigma2_m2_s3 > 0.0 && sigma2_m2_s3 < 1.0)) return "sigma2 must be in (0, 1) (m/s²)²·s, got " + std::to_string(sigma2_m2_s3);
   if (!(nominal_omega_p_rad_s > 0.0 && nominal_omega_p_rad_s < 10.0))
     return "omega_p_rad_s must be in (0, 10) rad/s, got " + std::to_string(nominal_omega_p_rad_s);
@@ -27,12 +27,12 @@ namespace {
 
 template <std::size_t N>
 FilterRun run_one(const runtime::DesignTableView& table, const std::vector<double>& a, double rate, const RunOptions& o,
-                  Family family, bool spectral) {
+                  Family family, bool spectral, bool higher_order) {
   runtime::AdaptiveOptions<double> ao;
   ao.spectral = spectral;
   ao.sample_rate_hz = rate;
   ao.gravity_m_s2 = o.gravity_m_s2;
-  ao.family = codegen::runtime_family(family);
+  ao.family = higher_order ? runtime::FilterFamily::higher_order : codegen::runtime_family(family);
   ao.sigma2 = o.sigma2_m2_s3;
   ao.adapt = o.adaptive;
   ao.sea.default_omega_p_rad_s = o.nominal_omega_p_rad_s;
@@ -47,6 +47,7 @@ FilterRun run_one(const runtime::DesignTableView& table, const std::vector<doubl
   FilterRun r;
   r.family = family;
   r.spectral = spectral;
+  r.higher_order = higher_order;
   r.heave_m.resize(a.size());
   r.status.resize(a.size());
   r.omega_p_rad_s.resize(a.size());
@@ -105,16 +106,18 @@ std::vector<FilterRun> run_filters(const runtime::DesignTableView& table, const 
                                    const RunOptions& o) {
   if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument(e);
   std::vector<FilterRun> runs;
-  auto run = [&](Family f, bool spectral) {
+  if (o.higher_order && !table.higher_order) throw std::invalid_argument("filters: higher-order needs its table (sweep-higher-order)");
+  auto run = [&](Family f, bool spectral, bool higher) {
     switch (o.estimator_window) {
-      case 256: runs.push_back(run_one<256>(table, a, rate, o, f, spectral)); break;
-      case 512: runs.push_back(run_one<512>(table, a, rate, o, f, spectral)); break;
-      case 1024: runs.push_back(run_one<1024>(table, a, rate, o, f, spectral)); break;
-      default: runs.push_back(run_one<2048>(table, a, rate, o, f, spectral)); break;
+      case 256: runs.push_back(run_one<256>(table, a, rate, o, f, spectral, higher)); break;
+      case 512: runs.push_back(run_one<512>(table, a, rate, o, f, spectral, higher)); break;
+      case 1024: runs.push_back(run_one<1024>(table, a, rate, o, f, spectral, higher)); break;
+      default: runs.push_back(run_one<2048>(table, a, rate, o, f, spectral, higher)); break;
     }
   };
-  for (Family f : o.families) run(f, false);
-  for (Family f : o.spectral_families) run(f, true);
+  for (Family f : o.families) run(f, false, false);
+  for (Family f : o.spectral_families) run(f, true, false);
+  if (o.higher_order) run(Family::pole_zero, false, true);
   return runs;
 }
 

@@ -13,6 +13,7 @@ namespace heavekit::sim {
 struct RunOptions {
   std::vector<Family> families{std::begin(all_families), std::end(all_families)};
   std::vector<Family> spectral_families;  // the spectral variants to run as well (tables' spectral_* columns)
+  bool higher_order = false;              // the higher-order family too (the table view's higher_order table)
   bool adaptive = true;                 // false: fixed designs at the nominal sea state
   double sigma2_m2_s3 = 1e-4;           // the σn² the design assumes (the data sheet's)
   double nominal_omega_p_rad_s = 0.63;  // the fixed design's sea state, and the estimator's start
@@ -27,7 +28,10 @@ struct RunOptions {
 struct FilterRun {
   Family family = Family::standard;
   bool spectral = false;
-  std::string name() const { return (spectral ? "spectral_" : "") + std::string(json_name(family)); }
+  bool higher_order = false;  // then `family` is meaningless
+  std::string name() const {
+    return higher_order ? "higher_order" : (spectral ? "spectral_" : "") + std::string(json_name(family));
+  }
   std::vector<double> heave_m;
   std::vector<unsigned> status;               // runtime::HeaveStatus bits per sample
   std::vector<float> omega_p_rad_s, amplitude_m, omega_c_rad_s;  // estimates and design per sample

@@ -57,4 +57,70 @@ double rms_difference(const std::vector<double>& estimate, const std::vector<dou
   return std::sqrt(sum / static_cast<double>(end - begin));
 }
 
+RecordSpectrum welch_heave_spectrum(const std::vector<double>& heave, double rate) {
+  std::size_t n = 256;
+  while (8 * (2 * n) <= heave.size() && 2 * n <= (1u << 18)) n *= 2;
+  if (heave.size() < 8 * 256) throw std::invalid_argument("spectrum: the record is too short (under 2048 samples)");
+  double mean = 0.0;
+  for (double x : heave) mean += x / static_cast<double>(heave.size());
+  std::vector<double> window(n), segment(n), power(n / 2 + 1, 0.0);
+  double window_power = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    window[k] = 0.5 - 0.5 * std::cos(2.0 * M_PI * double(k) / double(n));
+    window_power += window[k] * window[k];
+  }
+  Eigen::FFT<double> fft;
+  std::vector<std::complex<double>> spectrum;
+  int segments = 0;
+  for (std::size_t start = 0; start + n <= heave.size(); start += n / 2, ++segments) {
+    for (std::size_t k = 0; k < n; ++k) segment[k] = (heave[start + k] - mean) * window[k];
+    fft.fwd(spectrum, segment);
+    for (std::size_t k = 0; k <= n / 2; ++k) power[k] += std::norm(spectrum[k]);
+  }
+  RecordSpectrum r;
+  const double d_omega = 2.0 * M_PI * rate / double(n);
+  for (std::size_t k = 0; k <= n / 2; ++k) {
+    // One-sided, in rad/s: Σ_k S_k Δω = variance.
+    const double one_sided = (k == 0 || k == n / 2 ? 1.0 : 2.0) * power[k] / (segments * window_power * rate) / (2.0 * M_PI);
+    r.omega_rad_s.push_back(double(k) * d_omega);
+    r.density_m2_s.push_back(one_sided);
+  }
+  std::size_t peak = 1;
+  for (std::size_t k = 1; k < r.density_m2_s.size(); ++k)
+    if (r.density_m2_s[k] > r.density_m2_s[peak]) peak = k;
+  r.peak_rad_s = r.omega_rad_s[peak];
+  double total = 0.0;
+  for (std::size_t k = 0; k < r.density_m2_s.size(); ++k)
+    if (r.omega_rad_s[k] >= 0.2 * r.peak_rad_s) total += r.density_m2_s[k];
+  double cumulative = 0.0;
+  r.band_low_rad_s = r.band_high_rad_s = 0.0;
+  for (std::size_t k = 0; k < r.density_m2_s.size(); ++k) {
+    if (r.omega_rad_s[k] < 0.2 * r.peak_rad_s) continue;
+    cumulative += r.density_m2_s[k];
+    if (r.band_low_rad_s == 0.0 && cumulative >= 1e-4 * total) r.band_low_rad_s = std::max(r.omega_rad_s[k] - d_omega / 2, 1e-3);
+    if (cumulative <= (1.0 - 1e-4) * total) r.band_high_rad_s = r.omega_rad_s[k] + d_omega / 2;
+  }
+  // A sea has nothing beyond some 8 ωp; above it is the reference's own noise.
+  r.band_high_rad_s = std::min(r.band_high_rad_s, 8.0 * r.peak_rad_s);
+  if (!(r.band_high_rad_s > r.band_low_rad_s)) throw std::invalid_argument("spectrum: the reference has no wave band");
+  return r;
+}
+
+limit::LimitOptions limit_options_from_reference(const RecordSpectrum& s, double sigma2) {
+  limit::LimitOptions o;
+  o.heave_density = [w = s.omega_rad_s, d = s.density_m2_s](double omega) {
+    if (!(omega >= w.front() && omega < w.back())) return 0.0;
+    const double step = w[1] - w[0];
+    const std::size_t k = static_cast<std::size_t>(omega / step);
+    const double t = omega / step - double(k);
+    return (1.0 - t) * d[k] + t * d[std::min(k + 1, d.size() - 1)];
+  };
+  o.band_low_rad_s = s.band_low_rad_s;
+  o.band_high_rad_s = s.band_high_rad_s;
+  o.sigma2 = sigma2;
+  o.bias = limit::Bias::constant;
+  o.fir_check = false;
+  return o;
+}
+
 }  // namespace heavekit::sim

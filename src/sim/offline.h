@@ -6,6 +6,8 @@
 // a filter whose gain happens to offset a sensor's scale error can come below it.
 #include <vector>
 
+#include "limit/wiener.h"
+
 namespace heavekit::sim {
 
 std::vector<double> zero_phase_heave(const std::vector<double>& acceleration_m_s2, double sample_rate_hz, double omega_lo_rad_s,
@@ -13,6 +15,20 @@ std::vector<double> zero_phase_heave(const std::vector<double>& acceleration_m_s
 
 // The peak of the heave spectrum |A(ω)|²/ω⁴ of a whole record above omega_min_rad_s.
 double dominant_frequency(const std::vector<double>& acceleration_m_s2, double sample_rate_hz, double omega_min_rad_s);
+
+// The one-sided heave spectrum of a record [m²·s/rad] by Welch's method (Hann windows of
+// the largest power of two that fits eight times, 50 % overlap), as a piecewise-linear
+// function of ω, and the band holding all but 1e-4 of its variance at each end, above 0.2 × its peak
+// frequency and below 8 × it (what lies outside is the reference's own drift and noise).
+struct RecordSpectrum {
+  std::vector<double> omega_rad_s, density_m2_s;
+  double band_low_rad_s = 0.0, band_high_rad_s = 0.0, peak_rad_s = 0.0;
+};
+RecordSpectrum welch_heave_spectrum(const std::vector<double>& heave_m, double sample_rate_hz);
+
+// The causal limit's inputs for a record: its reference's Welch spectrum over that band,
+// the σn² the designs assume, an unknown constant bias; no FIR check.
+limit::LimitOptions limit_options_from_reference(const RecordSpectrum& spectrum, double sigma2);
 
 // RMS of estimate − (reference − its mean) over [begin, end).
 double rms_difference(const std::vector<double>& estimate, const std::vector<double>& reference, std::size_t begin,

@@ -46,6 +46,7 @@ const std::vector<std::string>& reported_names() {
     std::vector<std::string> n;
     for (Family f : all_families) n.push_back(json_name(f));
     for (Family f : all_families) n.push_back(std::string("spectral_") + json_name(f));
+    n.push_back("higher_order");
     return n;
   }();
   return names;

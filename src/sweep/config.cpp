@@ -59,6 +59,15 @@ void optional(const json& parent, const std::string& where, const char* key, T& 
   if (parent.contains(key)) target = get(parent.at(key), where + "." + key);
 }
 
+void file_name(const json& parent, const std::string& where, const char* key, std::string& target) {
+  if (!parent.contains(key)) return;
+  const std::string field = where + "." + key;
+  if (!parent[key].is_string()) fail(field, "must be a string");
+  target = parent[key].get<std::string>();
+  if (target.empty() || target.find('/') != std::string::npos || target[0] == '.')
+    fail(field, "must be a plain file name (no folders), got \"" + target + "\"");
+}
+
 Axis parse_axis(const json& axes, const std::string& name, double lowest, double highest) {
   const std::string where = "axes." + name;
   const json& a = required(axes, "axes", name);
@@ -91,7 +100,7 @@ SweepConfig parse_config(const std::string& text, const std::string& source_name
   } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers beyond double
     throw std::invalid_argument("config: not valid JSON: " + std::string(e.what()));
   }
-  only_keys(j, "(top level)", {"axes", "cost", "sensor", "constraints", "solver", "lead_lag", "output", "interpolation_samples", "comment"});
+  only_keys(j, "(top level)", {"axes", "cost", "sensor", "constraints", "solver", "lead_lag", "output", "interpolation_samples", "higher_order", "comment"});
   SweepConfig c;
   const json& axes = required(j, "(top level)", "axes");
   only_keys(axes, "axes", {"omega_p_rad_s", "amplitude_m", "sigma2_m2_s3"});
@@ -160,17 +169,29 @@ SweepConfig parse_config(const std::string& text, const std::string& source_name
   if (j.contains("output")) {
     const json& k = j["output"];
     only_keys(k, "output", {"header", "json"});
-    auto name = [&](const char* key, std::string& target) {
-      if (!k.contains(key)) return;
-      const std::string field = std::string("output.") + key;
-      if (!k[key].is_string()) fail(field, "must be a string");
-      target = k[key].get<std::string>();
-      if (target.empty() || target.find('/') != std::string::npos || target[0] == '.')
-        fail(field, "must be a plain file name (no folders), got \"" + target + "\"");
-    };
-    name("header", c.output.header);
-    name("json", c.output.json);
+    file_name(k, "output", "header", c.output.header);
+    file_name(k, "output", "json", c.output.json);
     if (c.output.header == c.output.json) fail("output", "header and json must differ");
+  }
+  if (j.contains("higher_order")) {
+    const json& k = j["higher_order"];
+    only_keys(k, "higher_order", {"order", "points_per_decade", "error_gain_max", "interpolation_samples", "header", "json", "comment"});
+    HigherOrderSection h;
+    optional(k, "higher_order", "order", h.order, integer);
+    if (h.order != 6 && h.order != 8 && h.order != 10) fail("higher_order.order", "must be 6, 8 or 10, got " + std::to_string(h.order));
+    optional(k, "higher_order", "points_per_decade", h.points_per_decade, number);
+    if (!(h.points_per_decade >= 0.5 && h.points_per_decade <= 10))
+      fail("higher_order.points_per_decade", "must be in [0.5, 10], got " + std::to_string(h.points_per_decade));
+    optional(k, "higher_order", "error_gain_max", h.error_gain_max, number);
+    if (!(h.error_gain_max >= 1.0 && h.error_gain_max <= 100.0))
+      fail("higher_order.error_gain_max", "must be in [1, 100], got " + std::to_string(h.error_gain_max));
+    optional(k, "higher_order", "interpolation_samples", h.interpolation_samples, integer);
+    if (h.interpolation_samples < 0 || h.interpolation_samples > 10000)
+      fail("higher_order.interpolation_samples", "must be in [0, 10000], got " + std::to_string(h.interpolation_samples));
+    file_name(k, "higher_order", "header", h.header);
+    file_name(k, "higher_order", "json", h.json);
+    if (h.header == h.json) fail("higher_order", "header and json must differ");
+    c.higher_order = h;
   }
   optional(j, "", "interpolation_samples", c.interpolation_samples, integer);
   if (c.interpolation_samples < 0 || c.interpolation_samples > 100000)

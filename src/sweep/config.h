@@ -1,6 +1,7 @@
 #pragma once
 // The sweep's configuration (tables/default.json), parsed strictly: unknown keys, missing
 // required fields, wrong types and out-of-range values are errors naming the field.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,10 +22,22 @@ struct OutputNames {
   std::string json = "heave_tables.json";
 };
 
+// The higher-order family's table (issue 10): dimensionless, over the two numbers the
+// spectral error depends on, spanning what the (ωp, Ap, σn²) grid and the sensor reach.
+struct HigherOrderSection {
+  int order = 8;                  // 6, 8 or 10
+  double points_per_decade = 2.0;  // on both axes
+  double error_gain_max = 2.5;     // design/higher_order.h: the robustness cap
+  int interpolation_samples = 24;  // off-grid points for the interpolation-quality figure
+  std::string header = "heave_higher_order.hpp";
+  std::string json = "heave_higher_order.json";
+};
+
 struct SweepConfig {
   Axis omega_p, amplitude, sigma2;
   design::DesignOptions design;
   OutputNames output;
+  std::optional<HigherOrderSection> higher_order;  // `heavekit sweep-higher-order`
   int interpolation_samples = 100;  // off-grid sea states for the interpolation-quality figure
   std::string source_sha256;        // of the configuration file's bytes
   std::string source_name;          // as given on the command line

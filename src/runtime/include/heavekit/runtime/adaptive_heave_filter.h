@@ -29,7 +29,8 @@ enum HeaveStatus : unsigned {
   heave_out_of_table = 1u << 2,     // the sea state lies outside the tables: clamped to their edge
   heave_sample_rejected = 1u << 3,  // this sample was rejected: NaN, infinite, saturated, stuck or a spike
   heave_gap = 1u << 4,              // more than gap_limit_samples rejected in a row
-  heave_design_refused = 1u << 5,   // the last looked-up design was invalid; the previous one is kept
+  heave_design_refused = 1u << 5,   // the last looked-up design was invalid (the previous one is kept), or
+                                    // a variant the table lacks was asked for (the nearest one is run)
   heave_sensor_stuck = 1u << 6,     // the sensor repeats one value (stuck_limit_samples or more)
   heave_spike = 1u << 7,            // this sample was a spike (a jump beyond the spike threshold)
   heave_saturated = 1u << 8,        // this sample was beyond the saturation limit
@@ -37,7 +38,17 @@ enum HeaveStatus : unsigned {
                                     // the estimate carries the gap's velocity error, decaying
   heave_drift = 1u << 10,           // the estimate carries a slow excursion no sea has (below):
                                     // a bias step, or what a gap or a start left behind
+  heave_redesigning = 1u << 11,     // a new design is warming up in the shadow filter (below)
 };
+
+// How a new design takes over. retune maps the running filter's states (bumpless at ωp,
+// DiscreteHeaveFilter::retune). shadow starts a second filter from that mapping, runs it
+// beside the first for warm_up_time_constants slowest time constants 1/σ of the new design
+// (its transient decays unseen), then fades over to it: for designs whose states mean
+// different things (the higher order's neighbouring table points can be different local
+// optima; retuned on a broadband sea they leave metre-sized transients, measured).
+// automatic: shadow for the higher order, retune for the others.
+enum class Redesign : unsigned char { automatic, retune, shadow };
 
 template <class T>
 struct AdaptiveOptions {
@@ -55,7 +66,7 @@ struct AdaptiveOptions {
   // Beyond max(drift_limit_m, drift_limit_fraction · Ap) it raises heave_drift.
   T drift_limit_m = T(0.1);
   T drift_limit_fraction = T(0.05);
-  FilterFamily family = FilterFamily::pole_zero;
+  FilterFamily family = FilterFamily::pole_zero;  // higher_order needs the table view's higher_order table
   bool spectral = false;          // the family's spectral variant (tables' spectral_* columns); a table
                                   // without them gives the (31) design and raises heave_design_refused
   T sigma2 = T(1e-4);             // the IMU's σn² [(m/s²)²·s], a table axis
@@ -63,6 +74,10 @@ struct AdaptiveOptions {
   // Re-design only when ωp or Ap has moved by more than this fraction since the last design.
   T redesign_tolerance = T(0.01);
   bool bumpless = true;           // map the states across a re-design (DiscreteHeaveFilter::retune)
+  Redesign redesign = Redesign::automatic;
+  T warm_up_time_constants = T(5);  // shadow: warm-up length in slowest time constants of the new design
+  T warm_up_max_s = T(600);
+  T fade_s = T(4);                  // shadow: the output fades from the old filter to the new over this
   bool adapt = true;              // false: keep the design for the sea's defaults (a fixed filter);
                                   // the sea state is still estimated and reported
   SeaStateOptions<T> sea;         // sample_rate_hz and sigma2 are taken from above
@@ -92,6 +107,9 @@ class AdaptiveHeaveFilter {
     filter_.reset();
     screen_.reset();
     drift_[0] = drift_[1] = {};
+    shadow_left_ = T(0);
+    pending_ = false;
+    estimator_settling_ = true;
     rejected_ = consecutive_ = 0;
     recovery_left_ = T(0);
     samples_since_start_ = 0;
@@ -127,10 +145,22 @@ class AdaptiveHeaveFilter {
       T amplitude = estimator_.amplitude_m();
       if (estimator_.status() & sea_state_calm) amplitude = std::fmin(amplitude, o_.sea.calm_amplitude_m);
       if (moved(estimator_.omega_p_rad_s(), amplitude)) redesign(estimator_.omega_p_rad_s(), amplitude);
+      estimator_settling_ = (estimator_.status() & sea_state_settling) != 0;
     }
     HeaveOutput<T> out = filter_.step(coefficients_, u);
+    if (shadow_left_ > T(0)) {
+      status |= heave_redesigning;
+      const HeaveOutput<T> next = shadow_.step(shadow_coefficients_, u);
+      shadow_left_ -= T(1);
+      if (shadow_left_ < fade_samples_) {  // fading over, linearly
+        const T w = T(1) - shadow_left_ / fade_samples_;
+        out = {out.heave_m + w * (next.heave_m - out.heave_m), out.heave_rate_m_s + w * (next.heave_rate_m_s - out.heave_rate_m_s)};
+      }
+      if (!(shadow_left_ > T(0))) take_over();
+    }
     if (!std::isfinite(out.heave_m) || !std::isfinite(out.heave_rate_m_s)) {  // last-resort guard
       filter_.reset();
+      shadow_left_ = T(0);
       drift_[0] = drift_[1] = {};
       samples_since_start_ = 0;
       out = {T(0), T(0)};
@@ -142,7 +172,7 @@ class AdaptiveHeaveFilter {
     const unsigned sea = estimator_.status();
     if ((sea & sea_state_settling) || T(samples_since_start_) < settling_samples_) status |= heave_settling;
     if (sea & sea_state_calm) status |= heave_calm_sea;
-    if (lookup_status_ & ~unsigned(spectral_unavailable)) status |= heave_out_of_table;
+    if (lookup_status_ & ~unsigned(spectral_unavailable | higher_order_unavailable)) status |= heave_out_of_table;
     if (refused_) status |= heave_design_refused;
     return {out.heave_m, out.heave_rate_m_s, status};
   }
@@ -192,17 +222,62 @@ class AdaptiveHeaveFilter {
   void redesign(T omega_p, T amplitude) noexcept {
     const TableLookup<T> looked_up = lookup_design(table_, o_.family, omega_p, amplitude, o_.sigma2, o_.spectral);
     const FilterCoefficients<T> c = make_coefficients(looked_up.design, T(1) / o_.sample_rate_hz, omega_p);
-    refused_ = !c.valid || (looked_up.status & spectral_unavailable);
+    refused_ = !c.valid || (looked_up.status & (spectral_unavailable | higher_order_unavailable));
     if (!c.valid) return;
+    const bool shadow = o_.redesign == Redesign::shadow ||
+                        (o_.redesign == Redesign::automatic && o_.family == FilterFamily::higher_order);
+    // Not while settling: the design in use is then a start-up guess (the sea's defaults or a
+    // first estimate), and waiting minutes on it costs more than a transient that settling covers.
+    const bool settled = samples_since_start_ > 0 && T(samples_since_start_) >= settling_samples_ && !estimator_settling_;
+    if (shadow && settled) {
+      if (shadow_left_ > T(0)) {  // one warm-up at a time: the latest request follows it
+        pending_ = true;
+        pending_omega_p_ = omega_p, pending_amplitude_ = amplitude;
+        return;
+      }
+      shadow_ = filter_;
+      if (o_.bumpless) shadow_.retune(design_, looked_up.design, c, omega_p);
+      shadow_design_ = looked_up.design;
+      shadow_coefficients_ = c;
+      shadow_omega_p_ = omega_p, shadow_amplitude_ = amplitude, shadow_status_ = looked_up.status;
+      fade_samples_ = std::fmax(T(1), o_.fade_s * o_.sample_rate_hz);
+      shadow_left_ = std::fmin(o_.warm_up_time_constants * slowest_time_constant_s(looked_up.design), o_.warm_up_max_s) *
+                         o_.sample_rate_hz + fade_samples_;
+      return;
+    }
     if (o_.bumpless) filter_.retune(design_, looked_up.design, c, omega_p);
-    design_ = looked_up.design;
+    adopt(looked_up.design, c, omega_p, amplitude, looked_up.status);
+    settling_samples_ = o_.settling_cycles / design_.omega_c_rad_s * o_.sample_rate_hz;
+  }
+
+  void adopt(const FilterDesign<T>& d, const FilterCoefficients<T>& c, T omega_p, T amplitude, unsigned status) noexcept {
+    design_ = d;
     coefficients_ = c;
     designed_omega_p_ = omega_p;
     designed_amplitude_ = amplitude;
     drift_alpha_ = T(0.5) * design_.omega_c_rad_s / o_.sample_rate_hz;
     drift_limit_ = std::fmax(o_.drift_limit_m, o_.drift_limit_fraction * amplitude);
-    settling_samples_ = o_.settling_cycles / design_.omega_c_rad_s * o_.sample_rate_hz;
-    lookup_status_ = looked_up.status;
+    lookup_status_ = status;
+  }
+
+  // The warmed-up shadow becomes the filter (its settling is over: it has seen the input).
+  void take_over() noexcept {
+    filter_ = shadow_;
+    adopt(shadow_design_, shadow_coefficients_, shadow_omega_p_, shadow_amplitude_, shadow_status_);
+    if (pending_) {
+      pending_ = false;
+      if (moved(pending_omega_p_, pending_amplitude_)) redesign(pending_omega_p_, pending_amplitude_);
+    }
+  }
+
+  // 1/σ of the design's slowest mode: the pole pairs' 1/(ζω), and the pole-zero's 1/|p|.
+  static T slowest_time_constant_s(const FilterDesign<T>& d) noexcept {
+    T sigma = d.zeta * d.omega_c_rad_s;
+    if (d.family == FilterFamily::pole_zero) sigma = std::fmin(sigma, -d.pole_rad_s);
+    if (d.family == FilterFamily::lead_lag) sigma = std::fmin(sigma, std::fabs(d.v * d.w_rad_s));
+    if (d.family == FilterFamily::higher_order)
+      for (int k = 0; k < d.pole_pairs && k < max_pole_pairs; ++k) sigma = std::fmin(sigma, d.pole_zeta[k] * d.pole_omega_rad_s[k]);
+    return sigma > T(0) ? T(1) / sigma : T(0);
   }
 
   DesignTableView table_;
@@ -212,6 +287,13 @@ class AdaptiveHeaveFilter {
   DiscreteHeaveFilter<T> filter_;
   FilterDesign<T> design_;
   FilterCoefficients<T> coefficients_;
+  DiscreteHeaveFilter<T> shadow_;  // Redesign::shadow: the next design, warming up
+  FilterDesign<T> shadow_design_;
+  FilterCoefficients<T> shadow_coefficients_;
+  T shadow_omega_p_ = T(0), shadow_amplitude_ = T(0), shadow_left_ = T(0), fade_samples_ = T(1);
+  unsigned shadow_status_ = lookup_ok;
+  bool pending_ = false, estimator_settling_ = true;
+  T pending_omega_p_ = T(0), pending_amplitude_ = T(0);
   unsigned lookup_status_ = lookup_ok;
   T designed_omega_p_ = T(0), designed_amplitude_ = T(0);
   T settling_samples_ = T(1e30);  // until a valid design exists

@@ -12,12 +12,28 @@ enum LookupStatus : unsigned {
   amplitude_out_of_range = 1u << 1, // clamped to the table's Ap edge
   sigma2_out_of_range = 1u << 2,    // clamped to the table's σn² edge
   spectral_unavailable = 1u << 3,   // the spectral variant was asked of a table without it: the (31) design given
+  higher_order_unavailable = 1u << 4,  // the higher order was asked of a view without its table: pole-zero given
 };
 
 template <class T>
 struct TableLookup {
   FilterDesign<T> design;
   unsigned status = lookup_ok;
+};
+
+// Non-owning view of the higher-order family's table (sweep/higher_order_sweep.h): designs
+// for ωp = 1 rad/s, Ap = 1 m over the noise number ν = σn²/(Ap² ωp³) and the drift number
+// β = q/(Ap² ωp⁵), which are all its spectral error depends on. Frequencies scale with ωp.
+struct HigherOrderTableView {
+  GridView grid;  // axes ν, β (one point, 0, without drift) and a single-point third axis
+  int pole_pairs = 0;
+  double drift_m2_s5 = 0.0;  // the q its β stands for
+  const double* gain = nullptr;
+  const double* omega_c_ratio = nullptr;  // its pole-zero start's ωc/ωp
+  const double* pole_omega_ratio[max_pole_pairs] = {};
+  const double* pole_zeta[max_pole_pairs] = {};
+  const double* zero_c_ratio[max_pole_pairs - 2] = {};
+  const double* zero_d_ratio[max_pole_pairs - 2] = {};
 };
 
 // Non-owning view of a design table: the grid and one parameter column per design
@@ -38,6 +54,7 @@ struct DesignTableView {
   // The spectral variants (the same families re-optimized for the spectrum-weighted error),
   // in the same order; null in tables without them.
   const double* spectral[10] = {};
+  const HigherOrderTableView* higher_order = nullptr;  // the higher-order family's table, if any
   bool has_spectral() const noexcept {
     for (const double* c : spectral)
       if (!c) return false;
@@ -75,6 +92,36 @@ DesignTableView view_of() noexcept {
   return v;
 }
 
+// The higher-order design for a sea state: the table's design at the nearest (log ν, log β)
+// grid point, its frequencies scaled by ωp. Not interpolated: neighbouring optima of an
+// eighth-order filter can be different local optima, and a blend of two good filters can be
+// a poor one (E up to 74 to 200 times, measured: docs/limit.md); the nearest point's design
+// is optimal for a sea state within a quarter of a decade: E up 1.9 % median, 15.6 % at most.
+template <class T>
+FilterDesign<T> higher_order_design_at(const HigherOrderTableView& ho, T omega_p_rad_s, T amplitude_m, T sigma2) noexcept {
+  const T wp = omega_p_rad_s, a2 = amplitude_m * amplitude_m;
+  const T nu = sigma2 / (a2 * wp * wp * wp), beta = T(ho.drift_m2_s5) / (a2 * wp * wp * wp * wp * wp);
+  AxisPosition<T> pos[3] = {locate(ho.grid.axes[0], nu), locate(ho.grid.axes[1], beta),
+                            locate(ho.grid.axes[2], T(ho.grid.axes[2].count ? ho.grid.axes[2].values[0] : 0))};
+  for (AxisPosition<T>& p : pos) p.fraction = p.fraction < T(0.5) ? T(0) : T(1);
+  auto at = [&](const double* column) { return interpolate(ho.grid, column, pos); };
+  FilterDesign<T> d;
+  d.family = FilterFamily::higher_order;
+  d.pole_pairs = ho.pole_pairs;
+  d.gain = at(ho.gain);
+  d.omega_c_rad_s = wp * at(ho.omega_c_ratio);
+  for (int k = 0; k < ho.pole_pairs && k < max_pole_pairs; ++k) {
+    d.pole_omega_rad_s[k] = wp * at(ho.pole_omega_ratio[k]);
+    d.pole_zeta[k] = at(ho.pole_zeta[k]);
+  }
+  for (int j = 0; j + 2 < ho.pole_pairs && j + 2 < max_pole_pairs; ++j) {
+    d.zero_c_rad_s[j] = wp * at(ho.zero_c_ratio[j]);
+    d.zero_d_rad2_s2[j] = wp * wp * at(ho.zero_d_ratio[j]);
+  }
+  d.zeta = d.pole_zeta[0];
+  return d;
+}
+
 // Multilinear in the sweep's (log) axes, clamped at the edges with status bits. `spectral`
 // picks the spectral variant (the table must have them: has_spectral()).
 template <class T>
@@ -91,6 +138,20 @@ TableLookup<T> lookup_design(const DesignTableView& table, FilterFamily family, 
                                    table.lead_lag_w_rad_s, table.zero_displacement_omega_c_rad_s,
                                    table.zero_displacement_a_rad_s, table.pole_zero_omega_c_rad_s, table.pole_zero_gain,
                                    table.pole_zero_zero_rad_s, table.pole_zero_pole_rad_s};
+  if (family == FilterFamily::higher_order) {
+    if (const HigherOrderTableView* ho = table.higher_order) {
+      auto edge = [&](int k, T x) {  // the sea state clamped to the grid, as for the other families
+        const AxisView& a = grid.axes[k];
+        return a.count ? std::fmin(std::fmax(x, T(a.values[0])), T(a.values[a.count - 1])) : x;
+      };
+      const T wp = edge(0, omega_p_rad_s), ap = edge(1, amplitude_m), s2 = edge(2, sigma2);
+      out.design = higher_order_design_at(*ho, wp, ap, s2);
+      return out;
+    }
+    out.status |= higher_order_unavailable;
+    family = FilterFamily::pole_zero;
+    spectral = table.has_spectral();
+  }
   const double* const* c = spectral && table.has_spectral() ? table.spectral : paper;
   if (spectral && !table.has_spectral()) out.status |= spectral_unavailable;
   FilterDesign<T>& d = out.design;
@@ -107,6 +168,7 @@ TableLookup<T> lookup_design(const DesignTableView& table, FilterFamily family, 
       d.omega_c_rad_s = at(c[4]);
       d.a_rad_s = at(c[5]);
       break;
+    case FilterFamily::higher_order:  // handled above
     case FilterFamily::pole_zero:
       d.omega_c_rad_s = at(c[6]);
       d.gain = at(c[7]);
@@ -115,6 +177,31 @@ TableLookup<T> lookup_design(const DesignTableView& table, FilterFamily family, 
       break;
   }
   return out;
+}
+
+// The view of a generated higher-order header: view_of_higher_order<heavekit::tables::HigherOrderTable>().
+template <class Table>
+HigherOrderTableView view_of_higher_order() noexcept {
+  static_assert(Table::gain.size() == Table::noise_number.size() * Table::drift_number.size(),
+                "higher-order table arrays do not match the grid");
+  static_assert(Table::pole_pairs >= 3 && Table::pole_pairs <= max_pole_pairs, "higher order outside 6..10");
+  HigherOrderTableView v;
+  v.grid = {{{Table::noise_number.data(), Table::noise_number.size(), true},
+             {Table::drift_number.data(), Table::drift_number.size(), Table::drift_number.size() > 1},
+             {Table::single.data(), 1, false}}};
+  v.pole_pairs = Table::pole_pairs;
+  v.drift_m2_s5 = Table::drift_m2_s5;
+  v.gain = Table::gain.data();
+  v.omega_c_ratio = Table::omega_c_ratio.data();
+  for (int k = 0; k < Table::pole_pairs; ++k) {
+    v.pole_omega_ratio[k] = Table::pole_omega_ratio[k]->data();
+    v.pole_zeta[k] = Table::pole_zeta[k]->data();
+  }
+  for (int j = 0; j + 2 < Table::pole_pairs; ++j) {
+    v.zero_c_ratio[j] = Table::zero_c_ratio[j]->data();
+    v.zero_d_ratio[j] = Table::zero_d_ratio[j]->data();
+  }
+  return v;
 }
 
 }  // namespace heavekit::runtime

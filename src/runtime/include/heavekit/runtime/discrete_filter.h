@@ -2,25 +2,25 @@
 // The discretized heave filter: coefficients (const, shareable) apart from state (owned).
 //
 // Every family is one cascade in continuous time,
-//     u ─► [s²/D, ωc s/D] ─► e = hp + (a/ωc)·bp ─► K (s − z)/(s − p) ─► 1/D ─► p̂
+//     u ─► [s²/D₁, ω₁ s/D₁] ─► e = hp + (a/ω₁)·bp ─► Π N_j/D_j ─► K (s − z)/(s − p) ─► 1/D_m ─► p̂
 // which is s²/D² (standard, a = 0, K = 1, z = p), s(s + a)/D² (zero displacement), and
-// s²/D² · K(s − z)/(s − p) (pole-zero; lead-lag with K = v, z = −w, p = −vw), D = s² + 2ζωc s + ωc².
+// s²/D² · K(s − z)/(s − p) (pole-zero; lead-lag with K = v, z = −w, p = −vw), D = s² + 2ζωc s + ωc²,
+// D₁ = D_m = D and no middle sections. The higher-order family (design/higher_order.h),
+// K s² Π_{j}(s² + c_j s + d_j) / Π_{k=1..m}(s² + 2ζ_k ω_k s + ω_k²), puts its pairs in D₁,
+// D_m and m − 2 middle sections N_j/D_j, with no first-order section (z = p).
 // The sections, in state-space form with physically meaningful states:
-//   state-variable section:  l' = ωc b,  b' = ωc (u − l − 2ζ b);   hp = u − l − 2ζ b,  bp = b
+//   state-variable section:  l' = ω b,  b' = ω (u − l − 2ζ b);   hp = u − l − 2ζ b,  bp = b
+//   middle section:          the same states;   N/D · u = hp + (c/ω) b + (d/ω²) l
 //   first order:             q' = p q + e;                          f = K e + K (p − z) q
-//   position section:        x' = v,  v' = f − ωc² x − 2ζωc v;      p̂ = x, heave rate = v
-// Each is discretized by the trapezoidal rule (Tustin), prewarped at ωp so the response
-// there is exact, and run in increment form
-//     x[k+1] = x[k] + M x[k] + N (u[k] + u[k+1]),   M = (I − A h/2)⁻¹ A h,   N = (I − A h/2)⁻¹ B h/2
-// whose coefficients are O(ωc h): no 1 − ε terms, so cutoffs down to ωc·Ts = 1e-5 keep their
-// accuracy in float. The estimate p̂ and its rate are states: a change of coefficients
-// changes only their derivatives, never their values (bump-free adaptation).
+//   position section:        x' = v,  v' = f − ω² x − 2ζω v;        p̂ = x, heave rate = v
 #include <cmath>
 #include <complex>
 
 namespace heavekit::runtime {
 
-enum class FilterFamily : unsigned char { standard, lead_lag, zero_displacement, pole_zero };
+enum class FilterFamily : unsigned char { standard, lead_lag, zero_displacement, pole_zero, higher_order };
+
+inline constexpr int max_pole_pairs = 5;  // the higher-order family's order ≤ 10
 
 template <class T>
 struct FilterDesign {
@@ -29,7 +29,12 @@ struct FilterDesign {
   T zeta = T(0.70710678118654752);
   T a_rad_s = T(0);                            // zero displacement
   T v = T(1), w_rad_s = T(0);                  // lead-lag
-  T gain = T(1), zero_rad_s = T(-1), pole_rad_s = T(-1);  // pole-zero
+  T gain = T(1), zero_rad_s = T(-1), pole_rad_s = T(-1);  // pole-zero; gain is also the higher order's K
+  // Higher order: m pole pairs (ω_k, ζ_k) and m − 2 zero pairs (c_j, d_j). omega_c_rad_s is
+  // then its pole-zero start's cutoff, the scale of the settling time and the drift monitor.
+  int pole_pairs = 0;
+  T pole_omega_rad_s[max_pole_pairs] = {}, pole_zeta[max_pole_pairs] = {};
+  T zero_c_rad_s[max_pole_pairs - 2] = {}, zero_d_rad2_s2[max_pole_pairs - 2] = {};
 };
 
 template <class T>
@@ -38,8 +43,16 @@ struct Section2 {  // increment form of a 2-state section
 };
 
 template <class T>
+struct MiddleSection {  // N/D = hp + (c/ω) b + (d/ω²) l
+  Section2<T> states;
+  T zeta, c_over_omega, d_over_omega2;
+};
+
+template <class T>
 struct FilterCoefficients {
   Section2<T> svf, position;
+  MiddleSection<T> middle[max_pole_pairs - 2] = {};
+  int middle_count = 0;
   T q_m = T(0), q_n = T(0);        // first order: q += q_m q + q_n (e[k] + e[k+1])
   T fo_gain = T(1), fo_q = T(0);   // f = fo_gain e + fo_q q
   T zeta = T(0.70710678118654752), displaced = T(0);  // a/ωc
@@ -64,19 +77,18 @@ Section2<T> trapezoidal(T a11, T a12, T a21, T a22, T b2, T h) noexcept {
 }
 }  // namespace detail
 
-// Coefficients for sample period Ts, prewarped at ωp (pass ωp = 0 for no prewarping).
-// Returns coefficients with valid = false (and leaves nothing half-set) for a design that
-// is not finite, has ωc ≤ 0, ζ ≤ 0, or an unstable added pole.
 namespace detail {
 // The cascade's parameters (see the top of this file) for any family.
 template <class T>
 struct Cascade {
-  T wc, zeta, a, gain, zero, pole;
+  T w1, zeta1, a, gain, zero, pole, wm, zetam;
+  int middle = 0;
+  T mw[max_pole_pairs - 2], mzeta[max_pole_pairs - 2], mc[max_pole_pairs - 2], md[max_pole_pairs - 2];
 };
 
 template <class T>
 Cascade<T> cascade_of(const FilterDesign<T>& d) noexcept {
-  Cascade<T> c{d.omega_c_rad_s, d.zeta, T(0), T(1), T(-1), T(-1)};
+  Cascade<T> c{d.omega_c_rad_s, d.zeta, T(0), T(1), T(-1), T(-1), d.omega_c_rad_s, d.zeta, 0, {}, {}, {}, {}};
   if (d.family == FilterFamily::pole_zero) {
     c.gain = d.gain;
     c.zero = d.zero_rad_s;
@@ -87,51 +99,94 @@ Cascade<T> cascade_of(const FilterDesign<T>& d) noexcept {
     c.pole = -d.v * d.w_rad_s;
   } else if (d.family == FilterFamily::zero_displacement) {
     c.a = d.a_rad_s;
+  } else if (d.family == FilterFamily::higher_order) {
+    const int m = d.pole_pairs;
+    if (m < 3 || m > max_pole_pairs) {
+      c.w1 = T(NAN);  // refused by make_coefficients
+      return c;
+    }
+    c.gain = d.gain;
+    c.w1 = d.pole_omega_rad_s[0], c.zeta1 = d.pole_zeta[0];
+    c.wm = d.pole_omega_rad_s[m - 1], c.zetam = d.pole_zeta[m - 1];
+    c.middle = m - 2;
+    for (int j = 0; j < m - 2; ++j) {
+      c.mw[j] = d.pole_omega_rad_s[j + 1], c.mzeta[j] = d.pole_zeta[j + 1];
+      c.mc[j] = d.zero_c_rad_s[j], c.md[j] = d.zero_d_rad2_s2[j];
+    }
   }
   return c;
 }
 }  // namespace detail
 
+// Coefficients for sample period Ts, prewarped at ωp (pass ωp = 0 for no prewarping).
+// Returns coefficients with valid = false (and leaves nothing half-set) for a design that
+// is not finite, has ωc ≤ 0, ζ ≤ 0, or an unstable added pole, or a higher order outside 6..10.
 template <class T>
 FilterCoefficients<T> make_coefficients(const FilterDesign<T>& d, T sample_period_s, T prewarp_omega_rad_s) noexcept {
   FilterCoefficients<T> c;
   const detail::Cascade<T> k = detail::cascade_of(d);
-  const T gain = k.gain, zero = k.zero, pole = k.pole, wc = k.wc, zeta = k.zeta, a = k.a, h0 = sample_period_s;
-  const bool finite = std::isfinite(wc) && std::isfinite(zeta) && std::isfinite(gain) && std::isfinite(zero) &&
-                      std::isfinite(pole) && std::isfinite(a) && std::isfinite(h0);
-  if (!finite || !(wc > T(0)) || !(zeta > T(0)) || !(pole < T(0)) || !(h0 > T(0))) return c;
+  const T gain = k.gain, zero = k.zero, pole = k.pole, h0 = sample_period_s;
+  bool finite = std::isfinite(k.w1) && std::isfinite(k.zeta1) && std::isfinite(k.wm) && std::isfinite(k.zetam) &&
+                std::isfinite(gain) && std::isfinite(zero) && std::isfinite(pole) && std::isfinite(k.a) && std::isfinite(h0);
+  bool positive = k.w1 > T(0) && k.zeta1 > T(0) && k.wm > T(0) && k.zetam > T(0);
+  for (int j = 0; j < k.middle; ++j) {
+    finite = finite && std::isfinite(k.mw[j]) && std::isfinite(k.mzeta[j]) && std::isfinite(k.mc[j]) && std::isfinite(k.md[j]);
+    positive = positive && k.mw[j] > T(0) && k.mzeta[j] > T(0);
+  }
+  if (!finite || !positive || !(pole < T(0)) || !(h0 > T(0))) return c;
   // Prewarping: Tustin with step h_w maps ω_p exactly, h_w = (2/ωp) tan(ωp h/2).
   T h = h0;
   const T x = prewarp_omega_rad_s * h0 / 2;
   if (prewarp_omega_rad_s > T(0) && x < T(1.5)) h = T(2) * std::tan(x) / prewarp_omega_rad_s;
-  c.svf = detail::trapezoidal(T(0), wc, -wc, -T(2) * zeta * wc, wc, h);
-  c.position = detail::trapezoidal(T(0), T(1), -wc * wc, -T(2) * zeta * wc, T(1), h);
-  const T den = T(1) - pole * h / 2;
-  c.q_m = pole * h / den;
-  c.q_n = h / (T(2) * den);
+  c.svf = detail::trapezoidal(T(0), k.w1, -k.w1, -T(2) * k.zeta1 * k.w1, k.w1, h);
+  c.position = detail::trapezoidal(T(0), T(1), -k.wm * k.wm, -T(2) * k.zetam * k.wm, T(1), h);
+  for (int j = 0; j < k.middle; ++j) {
+    const T w = k.mw[j];
+    c.middle[j] = {detail::trapezoidal(T(0), w, -w, -T(2) * k.mzeta[j] * w, w, h), k.mzeta[j], k.mc[j] / w, k.md[j] / (w * w)};
+  }
+  c.middle_count = k.middle;
+  if (d.family != FilterFamily::higher_order) {
+    const T den = T(1) - pole * h / 2;
+    c.q_m = pole * h / den;
+    c.q_n = h / (T(2) * den);
+  }
   c.fo_gain = gain;
-  c.fo_q = gain * (pole - zero);
-  c.zeta = zeta;
-  c.displaced = a / wc;
+  c.fo_q = gain * (pole - zero);  // 0 for the higher order (z = p)
+  c.zeta = k.zeta1;
+  c.displaced = k.a / k.w1;
   c.valid = true;
   return c;
 }
 
 // The steady-state response of each state to a unit input phasor e^{iωt}, from the
 // continuous cascade at s = iω (the prewarped trapezoidal states share it at ωp):
-//   l = ωc²/D,  b = ωc s/D,  e = s(s + a)/D,  q = e/(s − p),  x = K e (s − z)/((s − p) D),  v = s x.
+//   l = ω₁²/D₁,  b = ω₁ s/D₁,  e = s(s + a)/D₁,  middle j: l_j, b_j of its input e_j,
+//   q = e_m/(s − p),  x = K e_m (s − z)/((s − p) D_m),  v = s x.
 template <class T>
 struct StateResponse {
   std::complex<T> l, b, q, x;
+  std::complex<T> ml[max_pole_pairs - 2], mb[max_pole_pairs - 2];
 };
 
 template <class T>
 StateResponse<T> state_response(const FilterDesign<T>& d, T omega_rad_s) noexcept {
   const detail::Cascade<T> k = detail::cascade_of(d);
   const std::complex<T> s(T(0), omega_rad_s);
-  const std::complex<T> D = s * s + T(2) * k.zeta * k.wc * s + k.wc * k.wc;
-  const std::complex<T> e = s * (s + k.a) / D, q = e / (s - k.pole);
-  return {k.wc * k.wc / D, k.wc * s / D, q, k.gain * e * (s - k.zero) / ((s - k.pole) * D)};
+  StateResponse<T> r;
+  const std::complex<T> D1 = s * s + T(2) * k.zeta1 * k.w1 * s + k.w1 * k.w1;
+  r.l = k.w1 * k.w1 / D1;
+  r.b = k.w1 * s / D1;
+  std::complex<T> e = s * (s + k.a) / D1;
+  for (int j = 0; j < k.middle; ++j) {
+    const std::complex<T> D = s * s + T(2) * k.mzeta[j] * k.mw[j] * s + k.mw[j] * k.mw[j];
+    r.ml[j] = k.mw[j] * k.mw[j] / D * e;
+    r.mb[j] = k.mw[j] * s / D * e;
+    e *= (s * s + k.mc[j] * s + k.md[j]) / D;
+  }
+  const std::complex<T> Dm = s * s + T(2) * k.zetam * k.wm * s + k.wm * k.wm;
+  r.q = d.family == FilterFamily::higher_order ? std::complex<T>(T(0)) : e / (s - k.pole);
+  r.x = k.gain * e * (s - k.zero) / ((s - k.pole) * Dm);
+  return r;
 }
 
 // A state accumulated with Kahan's compensated summation: the increments are O(ωc·Ts)
@@ -164,6 +219,7 @@ class DiscreteHeaveFilter {
     if (!started_) {
       u_prev_ = u;  // start from rest with the first sample as the previous input
       e_prev_ = T(0);
+      for (T& in : m_in_prev_) in = T(0);
       started_ = true;
     }
     // State-variable section; hp and bp at k+1 from the new state and input.
@@ -172,7 +228,15 @@ class DiscreteHeaveFilter {
     l_.add(c.svf.m11 * l + c.svf.m12 * b + c.svf.n1 * su);
     b_.add(c.svf.m21 * l + c.svf.m22 * b + c.svf.n2 * su);
     const T hp = u - l_.value - T(2) * c.zeta * b_.value;
-    const T e = hp + c.displaced * b_.value;
+    T e = hp + c.displaced * b_.value;
+    for (int j = 0; j < c.middle_count; ++j) {  // middle sections (higher order)
+      const MiddleSection<T>& m = c.middle[j];
+      const T sm = m_in_prev_[j] + e, ml = ml_[j].value, mb = mb_[j].value;
+      ml_[j].add(m.states.m11 * ml + m.states.m12 * mb + m.states.n1 * sm);
+      mb_[j].add(m.states.m21 * ml + m.states.m22 * mb + m.states.n2 * sm);
+      m_in_prev_[j] = e;
+      e = e - ml_[j].value - T(2) * m.zeta * mb_[j].value + m.c_over_omega * mb_[j].value + m.d_over_omega2 * ml_[j].value;
+    }
     // First order.
     q_.add(c.q_m * q_.value + c.q_n * (e_prev_ + e));
     const T f = c.fo_gain * e + c.fo_q * q_.value;
@@ -204,13 +268,28 @@ class DiscreteHeaveFilter {
     const T l = l_.value + ((n.l - a.l) * phasor).real(), b = b_.value + ((n.b - a.b) * phasor).real();
     const T q = q_.value + ((n.q - a.q) * phasor).real();
     const T x = (n.x * phasor).real(), v = (rate * n.x * phasor).real();
-    if (!(std::isfinite(l) && std::isfinite(b) && std::isfinite(q) && std::isfinite(x) && std::isfinite(v))) return;
+    T ml[max_pole_pairs - 2], mb[max_pole_pairs - 2];
+    bool finite = std::isfinite(l) && std::isfinite(b) && std::isfinite(q) && std::isfinite(x) && std::isfinite(v);
+    for (int j = 0; j < c.middle_count; ++j) {
+      ml[j] = ml_[j].value + ((n.ml[j] - a.ml[j]) * phasor).real();
+      mb[j] = mb_[j].value + ((n.mb[j] - a.mb[j]) * phasor).real();
+      finite = finite && std::isfinite(ml[j]) && std::isfinite(mb[j]);
+    }
+    if (!finite) return;
     l_ = {l, T(0)};
     b_ = {b, T(0)};
     q_ = {q, T(0)};
     x_ = {x, T(0)};
     v_ = {v, T(0)};
-    e_prev_ = u_prev_ - l - T(2) * c.zeta * b + c.displaced * b;
+    T e = u_prev_ - l - T(2) * c.zeta * b + c.displaced * b;
+    for (int j = 0; j < c.middle_count; ++j) {
+      const MiddleSection<T>& m = c.middle[j];
+      ml_[j] = {ml[j], T(0)};
+      mb_[j] = {mb[j], T(0)};
+      m_in_prev_[j] = e;
+      e = e - ml[j] - T(2) * m.zeta * mb[j] + m.c_over_omega * mb[j] + m.d_over_omega2 * ml[j];
+    }
+    e_prev_ = e;
     f_prev_ = c.fo_gain * e_prev_ + c.fo_q * q;
   }
 
@@ -219,13 +298,17 @@ class DiscreteHeaveFilter {
   // residual gravity. Feeding it back as the input makes the filter coast.
   T input_lowpass() const noexcept { return l_.value; }
   bool finite() const noexcept {
-    return std::isfinite(l_.value) && std::isfinite(b_.value) && std::isfinite(q_.value) && std::isfinite(x_.value) &&
-           std::isfinite(v_.value);
+    bool ok = std::isfinite(l_.value) && std::isfinite(b_.value) && std::isfinite(q_.value) && std::isfinite(x_.value) &&
+              std::isfinite(v_.value);
+    for (int j = 0; j < max_pole_pairs - 2; ++j) ok = ok && std::isfinite(ml_[j].value) && std::isfinite(mb_[j].value);
+    return ok;
   }
 
  private:
   CompensatedState<T> l_, b_, q_, x_, v_;
-  T u_prev_ = T(0), e_prev_ = T(0), f_prev_ = T(0);
+  CompensatedState<T> ml_[max_pole_pairs - 2], mb_[max_pole_pairs - 2];  // middle sections
+  T u_prev_ = T(0), e_prev_ = T(0), f_prev_ = T(0);  // e_prev_: the first-order section's input
+  T m_in_prev_[max_pole_pairs - 2] = {};
   bool started_ = false;
 };
 

@@ -1,0 +1,31 @@
+#include "codegen/cpp_emit.h"
+
+#include <cstdio>
+
+namespace heavekit::codegen {
+
+std::string exact(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  std::string s = buf;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+void array(std::ostringstream& out, const char* name, const std::vector<double>& values, const char* comment) {
+  out << "// " << comment << "\n";
+  out << "inline constexpr std::array<double, " << values.size() << "> " << name << "{\n";
+  for (std::size_t i = 0; i < values.size(); ++i) out << (i % 4 == 0 ? "    " : " ") << exact(values[i]) << (i + 1 < values.size() ? "," : "") << (i % 4 == 3 || i + 1 == values.size() ? "\n" : "");
+  out << "};\n\n";
+}
+
+std::string c_string_literal(const std::string& text) {
+  std::string out = "\"";
+  for (char ch : text) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += (ch == '\n' ? ' ' : ch);
+  }
+  return out + "\"";
+}
+
+}  // namespace heavekit::codegen
