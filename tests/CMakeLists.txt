@@ -40,7 +40,9 @@ heavekit_test(fault_test)
 # The generated header must compile alone under the strictest warnings.
 target_compile_options(table_header_test PRIVATE -Wall -Wextra -Wpedantic -Werror)
 if(HEAVEKIT_SANITIZE)
-  target_compile_definitions(sweep_test PRIVATE HEAVEKIT_SANITIZED)
+  foreach(t sweep_test bad_input_test higher_order_test)
+    target_compile_definitions(${t} PRIVATE HEAVEKIT_SANITIZED)
+  endforeach()
 endif()
 # Real-time guarantees: no exceptions, no RTTI, no heap in the runtime's per-sample path.
 add_executable(runtime_realtime_test runtime_realtime_test.cpp)

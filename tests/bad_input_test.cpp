@@ -105,6 +105,9 @@ TEST_CASE("docs/hardening.md lists every bad input of the table") {
   }
 }
 
+// Release only: under the sanitizers its three sweeps take 80 s and test no memory path the
+// others do not (signal handling and atomic writes are the same code in both builds).
+#ifndef HEAVEKIT_SANITIZED
 TEST_CASE("a sweep interrupted mid-way and run again writes the same files as an uninterrupted run") {
   const fs::path work = fs::temp_directory_path() / "heavekit_interrupted_sweep";
   fs::remove_all(work);
@@ -122,3 +125,4 @@ TEST_CASE("a sweep interrupted mid-way and run again writes the same files as an
   }
   fs::remove_all(work);
 }
+#endif

@@ -92,7 +92,7 @@ TEST_CASE("the rational shaping filter: the spectral error as an exact Phillips 
   }
 }
 
-TEST_CASE("the higher-order family (design side): stable and bounded by construction, better than pole-zero, within 2× the limit") {
+TEST_CASE("the higher-order family: stable and bounded by construction, error gain capped, better than pole-zero, within 2× the limit") {
   const sim::Scenario s = sim::scenario("constant-bias");
   const design::SpectralSea sea = sim::spectral_sea(s, 0.0);
   limit::LimitOptions lo = sim::limit_options(s);
@@ -114,6 +114,15 @@ TEST_CASE("the higher-order family (design side): stable and bounded by construc
     CHECK(d.smallest_damping >= 0.1 * (1 - 1e-6));
     CHECK(d.slowest_pole_rad_s >= 0.0190);                   // no slower than the pole-zero filter's pole
     CHECK(d.spectral_rms_m < pole_zero);
+    // The error gain |1 − (iω)²H| on a grid 40 times finer than the optimizer's: within the cap.
+    double peak = 0.0;
+    for (int i = 0; i < 4000; ++i) {
+      const double w = sea.omega_p_rad_s * 0.02 * std::pow(2500.0, i / 3999.0);
+      peak = std::max(peak, std::abs(1.0 + w * w * d.h.at_frequency(w)));
+    }
+    CHECK(d.error_gain_cap >= ho.error_gain_max);
+    CHECK(peak <= d.error_gain_cap * 1.02);
+    CHECK(d.peak_error_gain == Approx(peak).epsilon(0.02));
     // The quadrature the optimizer used agrees with the independent adaptive one.
     CHECK(rel_diff(std::sqrt(design::spectral_error(d.h, sea).total_m2()), d.spectral_rms_m) < 1e-4);
     CHECK(d.spectral_rms_m <= previous * 1.001);

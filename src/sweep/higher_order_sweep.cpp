@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "core/halton.h"
+#include "sweep/parallel.h"
 
 namespace heavekit::sweep {
 namespace {
@@ -33,13 +34,6 @@ std::pair<double, double> reach(const SweepConfig& c, double numerator_lo, doubl
   const double lo = numerator_lo / (c.amplitude.max * c.amplitude.max * std::pow(c.omega_p.max, k));
   const double hi = numerator_hi / (c.amplitude.min * c.amplitude.min * std::pow(c.omega_p.min, k));
   return {lo, hi};
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 }  // namespace
@@ -138,96 +132,66 @@ HigherOrderSweepResult run_higher_order_sweep(const SweepConfig& c, int jobs,
   r.drift_number = drift_number_axis(c);
   const std::size_t nn = r.noise_number.size(), nb = r.drift_number.size();
   r.points.resize(nn * nb);
-  std::atomic<std::size_t> next_line{0}, done{0};
+  const std::size_t extra = static_cast<std::size_t>(section(c).interpolation_samples), total = 2 * nn * nb + extra;
+  std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
-  const std::size_t extra = static_cast<std::size_t>(section(c).interpolation_samples);
-  auto worker = [&]() {
-    for (std::size_t b = next_line++; b < nb; b = next_line++) {
-      for (std::size_t i = 0; i < nn; ++i) {
-        const design::HigherOrderFilter* warm = i ? &r.points[(i - 1) * nb + b].filter : nullptr;
-        r.points[i * nb + b] = higher_order_point(c, r.noise_number[i], r.drift_number[b], warm);
-        const std::size_t d = ++done;
-        if (progress) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          progress(d, 2 * nn * nb + extra);
-        }
-      }
-    }
+  auto tick = [&]() {
+    const std::size_t d = ++done;
+    if (!progress) return;
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    progress(d, total);
   };
-  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(nb)));
-  std::vector<std::thread> threads;
-  for (int t = 1; t < jobs; ++t) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
+  parallel_for(nb, jobs, [&](std::size_t b) {  // a line of constant β, in ascending ν
+    for (std::size_t i = 0; i < nn; ++i) {
+      const design::HigherOrderFilter* warm = i ? &r.points[(i - 1) * nb + b].filter : nullptr;
+      r.points[i * nb + b] = higher_order_point(c, r.noise_number[i], r.drift_number[b], warm);
+      tick();
+    }
+  });
 
   // One consensus pass (Jacobi, so thread-independent): each point re-solved from each of its
   // four neighbours' optima, keeping the best. Neighbouring lines that found different local
-  // optima mostly agree afterwards, which is what bilinear interpolation needs.
+  // optima mostly agree afterwards.
   const std::vector<HigherOrderPoint> first = r.points;
-  std::atomic<std::size_t> next_point{0};
-  auto consensus = [&]() {
-    for (std::size_t idx = next_point++; idx < first.size(); idx = next_point++) {
-      const std::size_t i = idx / nb, b = idx % nb;
-      const std::size_t neighbours[4] = {i ? idx - nb : idx, i + 1 < nn ? idx + nb : idx, b ? idx - 1 : idx,
-                                         b + 1 < nb ? idx + 1 : idx};
-      for (std::size_t n : neighbours) {
-        if (n == idx) continue;
-        HigherOrderPoint p = higher_order_point(c, r.noise_number[i], r.drift_number[b], &first[n].filter);
-        if (p.rms_over_amplitude < r.points[idx].rms_over_amplitude * (1.0 - 1e-9)) {
-          p.evaluations += r.points[idx].evaluations;
-          r.points[idx] = p;
-        }
-      }
-      const std::size_t d = ++done;
-      if (progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(d, 2 * nn * nb + extra);
+  parallel_for(first.size(), jobs, [&](std::size_t idx) {
+    const std::size_t i = idx / nb, b = idx % nb;
+    const std::size_t neighbours[4] = {i ? idx - nb : idx, i + 1 < nn ? idx + nb : idx, b ? idx - 1 : idx,
+                                       b + 1 < nb ? idx + 1 : idx};
+    for (std::size_t n : neighbours) {
+      if (n == idx) continue;
+      HigherOrderPoint p = higher_order_point(c, r.noise_number[i], r.drift_number[b], &first[n].filter);
+      if (p.rms_over_amplitude < r.points[idx].rms_over_amplitude * (1.0 - 1e-9)) {
+        p.evaluations += r.points[idx].evaluations;
+        r.points[idx] = p;
       }
     }
-  };
-  threads.clear();
-  for (int t = 1; t < jobs; ++t) threads.emplace_back(consensus);
-  consensus();
-  for (auto& t : threads) t.join();
+    tick();
+  });
 
-  // Interpolation quality: at Halton points in the axes' log coordinates, E of the runtime's
-  // interpolated filter against that filter re-optimized there (so excess ≥ 0).
+  // Lookup quality: at Halton points in the axes' log coordinates, E of the runtime's
+  // nearest-point design against that filter re-optimized there (so excess ≥ 0).
   const HigherOrderColumns columns = columns_of(r, c.design.sensor.intensity_m2_s5());
   const runtime::HigherOrderTableView view = columns.view();
   std::vector<double> excess(extra, 0.0), rms(extra, 0.0), where_nu(extra), where_beta(extra);
   std::vector<int> unstable(extra, 0);
-  std::atomic<std::size_t> next{0};
-  auto sampler = [&]() {
-    for (std::size_t s = next++; s < extra; s = next++) {
-      const int index = static_cast<int>(s) + 1;
-      const double nu = r.noise_number.front() * std::pow(r.noise_number.back() / r.noise_number.front(), halton(index, 2));
-      const double beta = nb > 1 ? r.drift_number.front() * std::pow(r.drift_number.back() / r.drift_number.front(), halton(index, 3))
-                                 : r.drift_number.front();
-      where_nu[s] = nu, where_beta[s] = beta;
-      double ratio = 0.0;
-      const design::HigherOrderFilter f = interpolated_filter(view, nu, beta, ratio);
-      const design::SpectralSea sea = design::table_point_sea({1.0, 1.0, nu, beta}, c.design.lead_lag.jonswap_gamma);
-      const design::SpectralError interpolated = design::spectral_error(f.transfer_function(), sea);
-      const HigherOrderPoint direct = higher_order_point(c, nu, beta, &f);
-      if (!interpolated.ok) {
-        unstable[s] = 1;
-      } else {
-        excess[s] = interpolated.total_m2() / (direct.rms_over_amplitude * direct.rms_over_amplitude) - 1.0;
-      }
-      rms[s] = direct.rms_over_amplitude;
-      const std::size_t d = ++done;
-      if (progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(d, 2 * nn * nb + extra);
-      }
-    }
-  };
-  threads.clear();
-  for (int t = 1; t < jobs; ++t) threads.emplace_back(sampler);
-  sampler();
-  for (auto& t : threads) t.join();
-  r.interpolation.samples = static_cast<int>(extra);
+  parallel_for(extra, jobs, [&](std::size_t s) {
+    const int index = static_cast<int>(s) + 1;
+    const double nu = r.noise_number.front() * std::pow(r.noise_number.back() / r.noise_number.front(), halton(index, 2));
+    const double beta = nb > 1 ? r.drift_number.front() * std::pow(r.drift_number.back() / r.drift_number.front(), halton(index, 3))
+                               : r.drift_number.front();
+    where_nu[s] = nu, where_beta[s] = beta;
+    double ratio = 0.0;
+    const design::HigherOrderFilter f = interpolated_filter(view, nu, beta, ratio);
+    const design::SpectralSea sea = design::table_point_sea({1.0, 1.0, nu, beta}, c.design.lead_lag.jonswap_gamma);
+    const design::SpectralError looked_up = design::spectral_error(f.transfer_function(), sea);
+    const HigherOrderPoint direct = higher_order_point(c, nu, beta, &f);
+    if (!looked_up.ok) unstable[s] = 1;
+    else excess[s] = looked_up.total_m2() / (direct.rms_over_amplitude * direct.rms_over_amplitude) - 1.0;
+    rms[s] = direct.rms_over_amplitude;
+    tick();
+  });
   HigherOrderInterpolation& q = r.interpolation;
+  q.samples = static_cast<int>(extra);
   std::vector<double> useful;
   for (std::size_t s = 0; s < extra; ++s) {
     q.unstable += unstable[s];

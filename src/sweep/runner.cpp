@@ -9,6 +9,7 @@
 #include "core/halton.h"
 #include "design/ipopt_solver.h"
 #include "design/spectral_cost.h"
+#include "sweep/parallel.h"
 #include "heavekit/runtime/table_interpolation.h"
 
 namespace heavekit::sweep {
@@ -97,15 +98,6 @@ SweepResult run_sweep(const SweepConfig& config, const RunOptions& options) {
   for (auto& t : threads) t.join();
   return result;
 }
-
-namespace {
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-}  // namespace
 
 InterpolationQuality interpolation_quality(const SweepConfig& config, const SweepResult& result) {
   InterpolationQuality q;
