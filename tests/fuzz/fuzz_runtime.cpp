@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "../../tables/heave_higher_order.hpp"
 #include "../../tables/heave_tables.hpp"
 #include "heavekit/runtime/adaptive_heave_filter.h"
 
@@ -33,17 +34,25 @@ template <class T>
 void exercise(Reader& in) {
   static const double rates[] = {10, 50, 100, 200, 1000};
   static const FilterFamily families[] = {FilterFamily::standard, FilterFamily::lead_lag, FilterFamily::zero_displacement,
-                                          FilterFamily::pole_zero};
+                                          FilterFamily::pole_zero, FilterFamily::higher_order};
+  static const HigherOrderTableView higher = view_of_higher_order<heavekit::tables::higher_order::Table>();
+  static const DesignTableView view = [] {
+    DesignTableView v = view_of<heavekit::tables::Table>();
+    v.higher_order = &higher;
+    return v;
+  }();
   AdaptiveOptions<T> o;
-  o.family = families[in.byte() % 4];
+  o.family = families[in.byte() % 5];
   o.sample_rate_hz = T(rates[in.byte() % 5]);
   o.sigma2 = T(std::pow(10.0, -8.0 + (in.byte() % 80) / 10.0));  // 1e-8 .. 1e0, beyond the table both ways
   o.adapt = in.byte() % 4 != 0;
-  static AdaptiveHeaveFilter<T, 256> filter(view_of<heavekit::tables::Table>(), o);
-  filter = AdaptiveHeaveFilter<T, 256>(view_of<heavekit::tables::Table>(), o);
+  static AdaptiveHeaveFilter<T, 256> filter(view, o);
+  filter = AdaptiveHeaveFilter<T, 256>(view, o);
   // Bounded: with |a − g| ≤ saturation (50 m/s²) the estimate cannot exceed the filter's L1
-  // gain, a few times 1/ωc², times the input; the table's lowest cutoff is 0.0044 rad/s, so
-  // 5e7 m is beyond any bounded response and only a runaway reaches it.
+  // gain, a few times 1/ωc², times the input; the table's lowest cutoff is 0.0044 rad/s, and
+  // the higher order's largest L1 gain is 2.0e4 s² (SciPy impulse responses of every table
+  // point at ωp = 0.25 rad/s), so 5e7 m is beyond any bounded response and only a runaway
+  // reaches it.
   const T bound = T(5e7);
   auto check = [&](const AdaptiveOutput<T>& out) {
     if (!std::isfinite(out.heave_m) || !std::isfinite(out.heave_rate_m_s) || std::fabs(out.heave_m) > bound) __builtin_trap();
