@@ -85,6 +85,25 @@ TEST_CASE("bimodal sea: the estimate settles on the more energetic peak and does
   CHECK(flips == 0);
 }
 
+TEST_CASE("peak choice: the lowest significant peak is the swell's on a bimodal sea, and the only peak otherwise") {
+  // Swell Hs 2 m at 16 s under a more energetic wind sea Hs 3 m at 7 s (the bimodal scenario, no vessel).
+  const double swell = 2 * M_PI / 16, wind = 2 * M_PI / 7;
+  const auto bimodal = sea::synthesize(
+      [&](double w) { return sea::jonswap(w, 2.0, swell, 6.0) + sea::jonswap(w, 3.0, wind); }, 0.2, 4.0, 3600.0, 20.0, 4);
+  const auto single = sea::synthesize([&](double w) { return sea::jonswap(w, 6.0, swell); }, 0.2, 4.0, 3600.0, 20.0, 4);
+  auto estimate = [](const sea::SeaRecord& r, runtime::PeakChoice choice) {
+    runtime::SeaStateOptions<double> o;
+    o.sample_rate_hz = r.sample_rate_hz;
+    o.peak_choice = choice;
+    runtime::SeaStateEstimator<double> estimator(o);
+    for (double a : r.acceleration_m_s2) estimator.add(a);
+    return estimator.omega_p_rad_s();
+  };
+  CHECK(estimate(bimodal, runtime::PeakChoice::highest) == Approx(wind).epsilon(0.05));
+  CHECK(estimate(bimodal, runtime::PeakChoice::lowest_significant) == Approx(swell).epsilon(0.05));
+  CHECK(estimate(single, runtime::PeakChoice::lowest_significant) == estimate(single, runtime::PeakChoice::highest));
+}
+
 TEST_CASE("eq. (14) as printed overestimates Ap on a broadband sea") {
   const double wp = 2 * M_PI / 10;
   const auto record = sea::synthesize([&](double w) { return sea::pierson_moskowitz(w, 4.0, wp); }, 0.5 * wp, 5 * wp,

@@ -407,7 +407,7 @@ TEST_CASE("constant-bias: the higher-order family is within 2× the causal limit
   }
 }
 
-TEST_CASE("bimodal sea: the higher order's fixed design is within 2× the limit; adapting to one peak it loses, boundedly") {
+TEST_CASE("bimodal sea: the higher order within 2× the limit, fixed and adaptive (designed for the swell's peak)") {
   const sim::Scenario scenario = sim::scenario("bimodal");
   const sim::Trial trial = sim::run_trial(scenario);
   const double limit = limit::causal_limit(sim::limit_options(scenario)).causal_rms_m;
@@ -433,12 +433,14 @@ TEST_CASE("bimodal sea: the higher order's fixed design is within 2× the limit;
     for (std::size_t k = static_cast<std::size_t>(s.settling_time_s * scenario.sample_rate_hz); k < runs[0].heave_m.size(); ++k)
       worst = std::max(worst, std::fabs(runs[0].heave_m[k]));
     CHECK(worst < 2.0 * largest + 0.1);
+    // Adaptive: the estimator takes the lowest significant peak, the 16 s swell's (PeakChoice),
+    // where the paper's rule takes the wind sea's; designed for the wind sea, the filter's
+    // error gain of up to 2.5 below its band meets the swell (7.3× the limit, docs/limit.md).
+    if (adaptive) CHECK(runs[0].omega_p_rad_s.back() == Approx(2 * M_PI / 16).epsilon(0.1));
   }
   WARN("bimodal: higher order " << multiple[1] << "× the limit adaptive, " << multiple[0] << "× fixed");
   CHECK(multiple[0] <= 2.0);
-  // The tables assume one JONSWAP peak; locked on the wind sea's, the design's error gain
-  // of up to 2.5 below the band meets the swell (docs/limit.md).
-  CHECK(multiple[1] > multiple[0]);
+  CHECK(multiple[1] <= 2.0);
 }
 
 TEST_CASE("a record's Welch spectrum holds its variance, and the limit from it is the limit from the true spectrum") {

@@ -80,6 +80,9 @@ struct AdaptiveOptions {
   T fade_s = T(4);                  // shadow: the output fades from the old filter to the new over this
   bool adapt = true;              // false: keep the design for the sea's defaults (a fixed filter);
                                   // the sea state is still estimated and reported
+  // The higher order designs for the lowest significant spectral peak (PeakChoice): on a
+  // bimodal sea its design for the faster system amplifies the slower (docs/limit.md).
+  bool higher_order_lowest_peak = true;
   SeaStateOptions<T> sea;         // sample_rate_hz and sigma2 are taken from above
 };
 
@@ -186,6 +189,7 @@ class AdaptiveHeaveFilter {
   static AdaptiveOptions<T> with_sea_rate_and_noise(AdaptiveOptions<T> o) noexcept {
     o.sea.sample_rate_hz = o.sample_rate_hz;
     o.sea.sigma2 = o.sigma2;
+    if (o.higher_order_lowest_peak && o.family == FilterFamily::higher_order) o.sea.peak_choice = PeakChoice::lowest_significant;
     return o;
   }
 

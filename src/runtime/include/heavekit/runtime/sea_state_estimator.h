@@ -6,7 +6,7 @@
 //   every update_every decimated samples: Hann window, FFT, one-sided acceleration PSD S_a(ω),
 //   exponentially averaged over spectrum_time_constant_s; heave PSD S_η = (S_a − σn²/π)⁺ / ω⁴
 //   above omega_min_rad_s (the accelerometer's white-noise floor removed first);
-//   ωp: the highest heave-spectrum peak, refined by a parabola through log S_η at the three
+//   ωp: the highest heave-spectrum peak (or the lowest significant one: PeakChoice), refined by a parabola through log S_η at the three
 //       bins around it; a peak away from the tracked one takes over only when its band
 //       energy exceeds the tracked one's by `hysteresis` (bimodal seas do not flip);
 //   Ap: √(2 m0) with m0 the heave-spectrum moment over [band_low, band_high]·ωp (eq. 13 in
@@ -30,6 +30,13 @@ enum SeaStateStatus : unsigned {
 
 enum class AmplitudeMethod : unsigned char { band_moment, printed_eq14 };
 
+// Which peak is ωp. highest: the paper's. lowest_significant: the lowest-frequency local
+// peak below 0.7 × the highest, with a valley under half its height between them, whose
+// band energy is at least significant_fraction of the highest's; a filter tuned
+// to it errs little on the faster system (the error of these filters falls above ωp), while
+// one tuned to the faster system meets the slower where its error is largest (docs/limit.md).
+enum class PeakChoice : unsigned char { highest, lowest_significant };
+
 template <class T>
 struct SeaStateOptions {
   T sample_rate_hz = T(100);
@@ -42,6 +49,8 @@ struct SeaStateOptions {
   T estimate_time_constant_s = T(60);
   T band_low = T(0.5), band_high = T(3.0);  // Ap band, in units of ωp
   T hysteresis = T(1.5);
+  PeakChoice peak_choice = PeakChoice::highest;
+  T significant_fraction = T(0.3);
   T peak_smoothing = T(0.06);  // relative half-width of the spectral smoothing window
   T calm_amplitude_m = T(0.05);
   int settling_spectra = 6;
@@ -178,6 +187,21 @@ class SeaStateEstimator {
       if (smoothed_psd(k) > (best ? smoothed_psd(best) : T(0))) best = k;
     }
     if (best < 2) return hold_calm();
+    if (o_.peak_choice == PeakChoice::lowest_significant) {
+      const T highest_energy = band_energy(T(best) * dw);
+      // A distinct system: below 0.7 × the highest peak, with a valley under half its height between.
+      for (std::size_t k = 2; T(k) < T(0.7) * T(best); ++k) {
+        if (T(k) * dw < o_.omega_min_rad_s) continue;
+        const T here = smoothed_psd(k);
+        if (!(here > T(0) && here >= smoothed_psd(k - 1) && here >= smoothed_psd(k + 1))) continue;
+        T valley = here;
+        for (std::size_t j = k + 1; j < best; ++j) valley = std::fmin(valley, smoothed_psd(j));
+        if (valley < T(0.5) * here && band_energy(T(k) * dw) >= o_.significant_fraction * highest_energy) {
+          best = k;
+          break;
+        }
+      }
+    }
     const T best_energy = band_energy(T(best) * dw);
     T peak = refined_peak(best);
     // Hysteresis: stay with the tracked peak unless the new one is clearly more energetic.
