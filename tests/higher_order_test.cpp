@@ -183,9 +183,9 @@ TEST_CASE("committed higher-order points are what they claim: √E by independen
     CHECK(rel_diff(std::sqrt(e.total_m2()), stored.rms_over_amplitude) < 2e-3);  // 48-panel grid against adaptive G-K
     CHECK(stored.rms_over_amplitude < stored.start_rms_over_amplitude);
     // Near a local optimum: BOBYQA stops on its trust region, so re-solving from a stored
-    // point still gains a little (measured: 0.03 % mid-table, 6 % at the ν, β corner).
+    // point still gains a little (measured: 0.28 %, 0.89 % and 0 % at these three).
     const sweep::HigherOrderPoint again = sweep::higher_order_point(config, nu, beta, &stored.filter);
-    CHECK(again.rms_over_amplitude >= stored.rms_over_amplitude * 0.9);
+    CHECK(again.rms_over_amplitude >= stored.rms_over_amplitude * 0.97);
     CHECK(again.rms_over_amplitude <= stored.rms_over_amplitude * (1 + 1e-12));
   }
 }
