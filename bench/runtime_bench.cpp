@@ -107,12 +107,7 @@ namespace {
 // The same with the higher-order family (its table attached), on the same input.
 void BM_AdaptiveHigherOrderStep(benchmark::State& state) {
   using namespace heavekit::runtime;
-  static const HigherOrderTableView higher = view_of_higher_order<heavekit::tables::higher_order::Table>();
-  static const DesignTableView view = [] {
-    DesignTableView v = view_of<heavekit::tables::Table>();
-    v.higher_order = &higher;
-    return v;
-  }();
+  static const DesignTableView view = view_with_higher_order<heavekit::tables::Table, heavekit::tables::higher_order::Table>();
   AdaptiveOptions<double> options;
   options.family = FilterFamily::higher_order;
   static AdaptiveHeaveFilter<double> filter(view, options);

@@ -3,6 +3,7 @@ add_subdirectory(runtime)
 # The design side: transfer functions, variances, laws, optimization, sweep, codegen.
 add_library(heavekit_design STATIC
   core/polynomial.cpp
+  core/fft.cpp
   core/transfer_function.cpp
   core/state_space.cpp
   variance/variance.cpp
@@ -41,6 +42,7 @@ add_library(heavekit_design STATIC
   sim/report.cpp
   sim/offline.cpp
   sim/record.cpp
+  sim/noise_estimate.cpp
   io/csv.cpp
   io/parse.cpp
   io/atomic_file.cpp

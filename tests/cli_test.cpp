@@ -192,3 +192,19 @@ TEST_CASE("limit --json prints the causal, delayed and non-causal errors, and th
   CHECK(text.exit_code == 0);
   CHECK_THAT(text.out, Catch::Contains("causal limit"));
 }
+
+TEST_CASE("limit: a check that fails exits 3 and says why on stderr; the default band follows the peak") {
+  // A sharp band edge at 0.8 ωp, untapered: the cepstrum cannot resolve it (limit/wiener.h).
+  const auto failed = run_cli("limit --hs 4 --omega-p 0.2513 --band 0.2,3 --edge-taper 0 --sigma2 1.73e-7 --json");
+  CHECK(failed.exit_code == 3);
+  CHECK_THAT(failed.err, Catch::Contains("check failed"));
+  const auto j = nlohmann::json::parse(failed.out);
+  CHECK(j["check"]["status"] == "failed");
+  const auto passed = run_cli("limit --hs 4 --omega-p 0.2513 --sigma2 1.73e-7 --delay 150 --json");
+  REQUIRE(passed.exit_code == 0);
+  const auto k = nlohmann::json::parse(passed.out);
+  CHECK(k["check"]["status"] == "passed");
+  CHECK(k["sea"]["band_rad_s"][0].get<double>() == Approx(0.35 * 0.2513));
+  CHECK(k["delayed_fir_check"]["rel_diff"].get<double>() > -0.005);
+  CHECK(k["delayed_rms_m"].get<double>() == Approx(0.00276).epsilon(0.02));  // the issue's --band 0.1,3 figure
+}

@@ -25,8 +25,10 @@ TEST_CASE("the causal limit on the paper's sea: 0.0196 m at σn² = 1e-6 and 0.1
     CHECK(rel_diff(r.causal_rms_m, expected) < 0.01);  // the issue's independent figures
     CHECK(rel_diff(r.causal_rms_m, numpy) < 2e-3);     // tests/data/causal_limit_reference.py
     CHECK(r.parseval_rel_error < 1e-9);
-    REQUIRE(r.fir_checked);
-    CHECK(std::abs(r.fir_rel_diff) < 0.005);  // the FIR Wiener filter with zero DC gain
+    REQUIRE(r.fir.checked);
+    CHECK(r.fir.rel_diff > -0.005);  // the FIR Wiener filter with zero DC gain, 500 s at the grid's 16 Hz
+    CHECK(r.fir.rel_diff < 0.01);
+    CHECK(r.check == limit::CheckStatus::passed);
     CHECK(r.signal_rms_m == Approx(1.5).epsilon(0.002));
   }
 }
@@ -51,28 +53,29 @@ TEST_CASE("non-causal ≤ delayed ≤ causal, the delayed error falls with the d
 
 TEST_CASE("the FIR check: longer filters approach the limit from above; a ramp costs more at finite length") {
   limit::LimitOptions o = paper_sea(1e-6);
-  o.fir_taps = 2000;
+  o.fir_taps = o.fir_taps_max = 4000;
   const auto short_fir = limit::causal_limit(o);
-  o.fir_taps = 8000;
+  o.fir_taps = o.fir_taps_max = 16000;
   const auto long_fir = limit::causal_limit(o);
-  CHECK(short_fir.fir_rel_diff > long_fir.fir_rel_diff);
-  CHECK(long_fir.fir_rel_diff > 0.0);
-  CHECK(long_fir.fir_rel_diff < 0.002);
-  o.fir_taps = 4000;
+  CHECK(short_fir.fir.rel_diff > long_fir.fir.rel_diff);
+  CHECK(long_fir.fir.rel_diff > 0.0);
+  CHECK(long_fir.fir.rel_diff < 0.004);
+  o.fir_taps = o.fir_taps_max = 8000;
   o.bias = limit::Bias::ramp;
   const auto ramp = limit::causal_limit(o);
   o.bias = limit::Bias::constant;
   const auto constant = limit::causal_limit(o);
   o.bias = limit::Bias::none;
   const auto none = limit::causal_limit(o);
-  CHECK(ramp.fir_rms_m > constant.fir_rms_m);
-  CHECK(constant.fir_rms_m > none.fir_rms_m);
+  CHECK(ramp.fir.rms_m > constant.fir.rms_m);
+  CHECK(constant.fir.rms_m > none.fir.rms_m);
   CHECK(ramp.causal_rms_m == constant.causal_rms_m);  // free in the limit (limit/wiener.h)
 }
 
-TEST_CASE("the sampled FIR model approaches the continuous limit from below as its rate grows") {
+TEST_CASE("the sampled FIR model approaches the grid's limit from below as its rate grows, and meets it at its rate") {
   // Sampled white noise of per-sample variance σn²·fs ignores the averaging such a sample
-  // implies, so the unconstrained discrete filter is slightly optimistic, by O(Ts).
+  // implies, so the unconstrained discrete filter is slightly optimistic, by O(Ts). At the
+  // grid's own rate (16 Hz) both solve one problem: the FIR lies just above.
   limit::LimitOptions o = paper_sea(1e-6);
   o.bias = limit::Bias::none;
   o.fir_taps = 4000;
@@ -81,9 +84,9 @@ TEST_CASE("the sampled FIR model approaches the continuous limit from below as i
   o.fir_rate_hz = 16.0;
   o.fir_taps = 8000;
   const auto fast = limit::causal_limit(o);
-  CHECK(slow.fir_unconstrained_rms_m < fast.fir_unconstrained_rms_m);
-  CHECK(fast.fir_unconstrained_rms_m <= fast.causal_rms_m * (1 + 1e-9));
-  CHECK(rel_diff(fast.fir_unconstrained_rms_m, fast.causal_rms_m) < 1e-3);
+  CHECK(slow.fir.unconstrained_rms_m < fast.fir.unconstrained_rms_m);
+  CHECK(fast.fir.unconstrained_rms_m >= fast.causal_rms_m * (1 - 1e-6));
+  CHECK(rel_diff(fast.fir.unconstrained_rms_m, fast.causal_rms_m) < 1e-3);
 }
 
 TEST_CASE("limit options are validated with the field and the value") {
@@ -97,4 +100,60 @@ TEST_CASE("limit options are validated with the field and the value") {
   o.fir_rate_hz = 3.0;
   CHECK_THAT(o.validate(), Catch::Contains("fir_rate_hz"));
   CHECK_THROWS_WITH(limit::bias_from_string("linear"), Catch::Contains("linear"));
+}
+
+namespace {
+limit::LimitOptions long_swell(double lo, double hi, double taper) {  // limit --hs 4 --omega-p 0.2513 --sigma2 1.73e-7
+  limit::LimitOptions o;
+  o.heave_density = [](double w) { return sea::jonswap(w, 4.0, 0.2513, 3.3); };
+  o.band_low_rad_s = lo;
+  o.band_high_rad_s = hi;
+  o.edge_taper = taper;
+  o.sigma2 = 1.73e-7;
+  o.delay_s = 150.0;
+  return o;
+}
+}  // namespace
+
+TEST_CASE("the default band follows the peak: the issue's long swell gets the figures of --band 0.1,3, checked") {
+  const limit::Band band = limit::default_band(0.2513);
+  CHECK(band.low_rad_s == Approx(0.35 * 0.2513));
+  CHECK(band.high_rad_s == 3.0);
+  CHECK(limit::default_band(0.63).low_rad_s == 0.2);
+  CHECK(limit::default_band(2.1).high_rad_s == Approx(4.8 * 2.1));
+  const limit::LimitResult by_default = limit::causal_limit(long_swell(band.low_rad_s, band.high_rad_s, 0.01));
+  const limit::LimitResult wide = limit::causal_limit(long_swell(0.1, 3.0, 0.01));
+  CHECK(rel_diff(by_default.causal_rms_m, wide.causal_rms_m) < 0.02);
+  CHECK(rel_diff(by_default.delayed_rms_m, wide.delayed_rms_m) < 0.02);
+  CHECK(by_default.check == limit::CheckStatus::passed);
+  REQUIRE(by_default.delayed_fir.checked);
+  CHECK(by_default.delayed_fir.rel_diff > -0.005);  // the FIR of lag D solves the same problem: above the limit
+  CHECK(by_default.delayed_fir.rel_diff < 0.05);
+  CHECK(by_default.delayed_rms_m < 1.1 * by_default.noncausal_rms_m);  // was 8x it with the sharp band
+}
+
+TEST_CASE("a sharp band edge near the peak fails the check; the taper mends it") {
+  // The issue's case: the band 0.2-3 rad/s cuts at 0.8 ωp. Untapered, the cepstrum cannot
+  // resolve the cut and the limit lands 10 % above a causal FIR: the check must say so.
+  const limit::LimitResult sharp = limit::causal_limit(long_swell(0.2, 3.0, 0.0));
+  CHECK(sharp.check == limit::CheckStatus::failed);
+  CHECK(sharp.fir.rel_diff < -0.05);
+  CHECK_THAT(sharp.check_reason, Catch::Contains("below the causal limit"));
+  const limit::LimitResult tapered = limit::causal_limit(long_swell(0.2, 3.0, 0.01));
+  CHECK(tapered.check == limit::CheckStatus::passed);
+  CHECK(tapered.fir.rel_diff > -0.005);
+  // Against a grid four times finer (2^23 points): the tapered limit has converged.
+  limit::LimitOptions fine = long_swell(0.2, 3.0, 0.01);
+  fine.log2_points = 23;
+  fine.fir_check = false;
+  CHECK(rel_diff(limit::causal_limit(fine).causal_rms_m, tapered.causal_rms_m) < 2e-3);
+}
+
+TEST_CASE("a FIR below the grid's rate cannot judge the limit, and says so") {
+  limit::LimitOptions o = paper_sea(1e-2);
+  o.fir_rate_hz = 2.0;
+  const limit::LimitResult r = limit::causal_limit(o);
+  CHECK(r.fir.rel_diff < -0.005);  // the coarser problem beats the 16 Hz limit...
+  CHECK(r.check == limit::CheckStatus::skipped);  // ...which proves nothing
+  CHECK_THAT(r.check_reason, Catch::Contains("coarser problem"));
 }

@@ -38,9 +38,7 @@ bool run_one(const char* name) {
   namespace ht = heavekit::tables;
   counting = true;
   allocations = 0;
-  runtime::DesignTableView view = runtime::view_of<ht::Table>();
-  static const runtime::HigherOrderTableView higher = runtime::view_of_higher_order<ht::higher_order::Table>();
-  view.higher_order = &higher;
+  const runtime::DesignTableView view = runtime::view_with_higher_order<ht::Table, ht::higher_order::Table>();
   runtime::DiscreteHeaveFilter<T> filter;
   runtime::SeaStateOptions<T> sea_options;
   static runtime::SeaStateEstimator<T> estimator;  // ~57 kB of fixed storage: static, not on the stack

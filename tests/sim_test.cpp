@@ -31,21 +31,14 @@ double variance(const std::vector<double>& x, std::size_t begin = 0, std::size_t
   return square;
 }
 
-const codegen::LoadedTables& json_tables() {
-  static const codegen::LoadedTables t =
-      codegen::load_tables(io::read_file(std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json"), "heave_tables.json");
+// The committed tables, with the higher-order family's attached (codegen::load_design_tables).
+const codegen::LoadedDesignTables& loaded_tables() {
+  static const codegen::LoadedDesignTables t = codegen::load_design_tables(
+      std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
   return t;
 }
-
-// The tables' view with the higher-order family's table attached.
-runtime::DesignTableView view_with_higher_order() {
-  static const codegen::LoadedHigherOrder h = codegen::load_higher_order(
-      io::read_file(std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json"), "heave_higher_order.json");
-  static const runtime::HigherOrderTableView higher = h.columns.view();
-  runtime::DesignTableView v = json_tables().view();
-  v.higher_order = &higher;
-  return v;
-}
+const codegen::LoadedTables& json_tables() { return loaded_tables().tables; }
+runtime::DesignTableView view_with_higher_order() { return loaded_tables().view(); }
 
 struct ScenarioResult {
   sim::Scenario scenario;

@@ -18,10 +18,10 @@ Command add_limit_command(CLI::App& root) {
   struct Options {
     double hs = 0.0, gamma = 3.3, delay = 0.0;
     std::optional<double> omega_p, tp, sigma2, density;
-    std::vector<double> band{0.2, 3.0};
+    std::vector<double> band;
     std::string spectrum = "jonswap", bias = "constant", out;
-    int taps = 4000;
-    double fir_rate = 8.0;
+    int taps = 8000;
+    double fir_rate = 16.0, edge_taper = 0.01;
     bool no_check = false, json = false;
   };
   auto o = std::make_shared<Options>();
@@ -31,13 +31,18 @@ Command add_limit_command(CLI::App& root) {
   app->add_option("--tp", o->tp, "peak period [s]")->check(finite_in(0.6, 120))->excludes(wp);
   app->add_option("--gamma", o->gamma, "JONSWAP peak enhancement (1: Pierson-Moskowitz)")->capture_default_str()->check(finite_in(1, 10));
   app->add_option("--spectrum", o->spectrum, "jonswap | pm (Pierson-Moskowitz, γ = 1)")->capture_default_str()->check(CLI::IsMember({"jonswap", "pm"}));
-  app->add_option("--band", o->band, "LO,HI: the sea's energy band [rad/s], zero outside")->delimiter(',')->expected(2)->capture_default_str();
+  app->add_option("--band", o->band, "LO,HI: the sea's energy band [rad/s], zero outside (default: 0.2-3 widened to 0.35-4.8 ωp)")
+      ->delimiter(',')
+      ->expected(2);
   auto* s2 = app->add_option("--sigma2", o->sigma2, "white noise σn² [(m/s²)²·s], Snn(ω) = σn²")->check(finite_in(1e-14, 10));
   app->add_option("--noise-density", o->density, "white noise as a data-sheet density [µg/√Hz]")->check(finite_in(1e-6, 1e5))->excludes(s2);
   app->add_option("--bias", o->bias, "none | constant | ramp: the bias the estimator must reject")->capture_default_str()->check(CLI::IsMember({"none", "constant", "ramp"}));
   app->add_option("--delay", o->delay, "also the error of estimating p(t − D) [s]")->capture_default_str()->check(finite_in(0, 600));
-  app->add_option("--fir-taps", o->taps, "taps of the FIR Wiener check")->capture_default_str()->check(CLI::Range(16, 20000));
-  app->add_option("--fir-rate", o->fir_rate, "sample rate of the FIR check [Hz]: 1, 2, 4, 8 or 16")->capture_default_str()->check(CLI::IsMember({1.0, 2.0, 4.0, 8.0, 16.0}));
+  app->add_option("--fir-taps", o->taps, "first length of the FIR Wiener check (lengthened to 4x while over 5 % above)")->capture_default_str()->check(CLI::Range(16, 20000));
+  app->add_option("--fir-rate", o->fir_rate, "sample rate of the FIR check [Hz]: 1, 2, 4, 8 or 16 (below the grid's 16 Hz it cannot judge the limit)")->capture_default_str()->check(CLI::IsMember({1.0, 2.0, 4.0, 8.0, 16.0}));
+  app->add_option("--edge-taper", o->edge_taper, "roll-off outside each band edge, a fraction of its frequency (0: a sharp cut)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.5));
   app->add_flag("--no-check", o->no_check, "skip the FIR check");
   app->add_flag("--json", o->json, "print JSON");
   app->add_option("--out", o->out, "write to this file (atomically) instead of stdout");
@@ -47,6 +52,10 @@ Command add_limit_command(CLI::App& root) {
     const double omega_p = o->omega_p ? *o->omega_p : sea::omega_p_from_period(*o->tp);
     const double sigma2 = o->sigma2 ? *o->sigma2 : units::sigma2_from_density_ug_per_sqrt_hz(*o->density);
     const double gamma = o->spectrum == "pm" ? 1.0 : o->gamma;
+    if (o->band.empty()) {
+      const limit::Band band = limit::default_band(omega_p);
+      o->band = {band.low_rad_s, band.high_rad_s};
+    }
     if (!(o->band[0] > 0.0 && o->band[1] > o->band[0] && std::isfinite(o->band[1])))
       throw std::invalid_argument("--band must be LO,HI with 0 < LO < HI, got " + std::to_string(o->band[0]) + "," + std::to_string(o->band[1]));
     limit::LimitOptions options;
@@ -59,8 +68,10 @@ Command add_limit_command(CLI::App& root) {
     options.delay_s = o->delay;
     options.fir_check = !o->no_check;
     options.fir_taps = o->taps;
+    options.edge_taper = o->edge_taper;
+    options.fir_taps_max = 4 * o->taps;
     options.fir_rate_hz = o->fir_rate;
-    options.omega_max_rad_s = std::max(16.0 * M_PI, std::ceil(2.0 * o->band[1] / (16.0 * M_PI)) * 16.0 * M_PI);
+    options.omega_max_rad_s = limit::grid_omega_max(o->band[1], options.edge_taper);
     if (const std::string m = options.validate(); !m.empty()) throw std::invalid_argument(m);
     const auto start = std::chrono::steady_clock::now();
     const limit::LimitResult r = limit::causal_limit(options);
@@ -77,9 +88,13 @@ Command add_limit_command(CLI::App& root) {
                                     std::to_string(options.log2_points) + " points over |ω| ≤ " + std::to_string(options.omega_max_rad_s) + " rad/s"},
                      {"parseval_rel_error", r.parseval_rel_error},
                      {"seconds", seconds}};
-    if (r.fir_checked)
-      j["fir_check"] = {{"rms_m", r.fir_rms_m}, {"unconstrained_rms_m", r.fir_unconstrained_rms_m}, {"taps", o->taps},
-                        {"rate_hz", o->fir_rate}, {"rel_diff", r.fir_rel_diff}};
+    auto fir_json = [&](const limit::FirCheck& f) {
+      return nlohmann::json{{"rms_m", f.rms_m}, {"unconstrained_rms_m", f.unconstrained_rms_m}, {"taps", f.taps},
+                            {"rate_hz", o->fir_rate}, {"rel_diff", f.rel_diff}};
+    };
+    if (r.fir.checked) j["fir_check"] = fir_json(r.fir);
+    if (r.delayed_fir.checked) j["delayed_fir_check"] = fir_json(r.delayed_fir);
+    j["check"] = {{"status", limit::to_string(r.check)}, {"reason", r.check_reason}};
     std::ostringstream text;
     text << std::setprecision(5) << "sea: " << o->spectrum << " Hs " << hs << " m, ωp " << omega_p << " rad/s, γ " << gamma << ", band "
          << o->band[0] << "-" << o->band[1] << " rad/s; σn² " << sigma2 << " (m/s²)²·s, bias " << o->bias << "\n"
@@ -87,10 +102,18 @@ Command add_limit_command(CLI::App& root) {
          << "causal limit         " << r.causal_rms_m << " m (" << 100.0 * r.causal_rms_m / hs << " % of Hs)\n"
          << "delayed by " << o->delay << " s" << std::string(o->delay < 10 ? 6 : 5, ' ') << r.delayed_rms_m << " m\n"
          << "non-causal bound     " << r.noncausal_rms_m << " m\n";
-    if (r.fir_checked)
-      text << "check: FIR Wiener, " << o->taps << " taps at " << o->fir_rate << " Hz, bias " << o->bias << ": " << r.fir_rms_m
-           << " m (" << std::showpos << 100.0 * r.fir_rel_diff << std::noshowpos << " %)\n";
+    if (r.fir.checked)
+      text << "check: FIR Wiener, " << r.fir.taps << " taps at " << o->fir_rate << " Hz, bias " << o->bias << ": " << r.fir.rms_m
+           << " m (" << std::showpos << 100.0 * r.fir.rel_diff << std::noshowpos << " %)\n";
+    if (r.delayed_fir.checked)
+      text << "check: FIR Wiener of lag " << o->delay << " s, " << r.delayed_fir.taps << " taps: " << r.delayed_fir.rms_m << " m ("
+           << std::showpos << 100.0 * r.delayed_fir.rel_diff << std::noshowpos << " %)\n";
+    text << "check " << limit::to_string(r.check) << ": " << r.check_reason << "\n";
     emit(o->json ? j.dump(2) + "\n" : text.str(), o->out);
+    if (r.check == limit::CheckStatus::failed) {
+      std::cerr << "heavekit limit: the check failed: " << r.check_reason << "\n";
+      return 3;
+    }
     return 0;
   };
   return {app, run};

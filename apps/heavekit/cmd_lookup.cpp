@@ -49,10 +49,13 @@ Command add_lookup_command(CLI::App& root) {
   app->add_flag("--json", opt->json, "print JSON (the shape of optimize --json, plus status)");
   auto run = [opt, higher]() {
     opt->design.finalize();
-    const codegen::LoadedTables tables = codegen::load_tables(io::read_file(opt->tables), opt->tables);
+    const bool with_higher_order = higher->count() || std::filesystem::exists(opt->higher_order_tables);
+    const codegen::LoadedDesignTables loaded =
+        codegen::load_design_tables(opt->tables, with_higher_order ? opt->higher_order_tables : std::string());
+    const codegen::LoadedTables& tables = loaded.tables;
     design::SeaState sea = opt->design.sea;
     sea.drift_m2_s5 = tables.drift_m2_s5;  // J as the tables' designs were scored
-    const runtime::DesignTableView view = tables.view();
+    const runtime::DesignTableView view = loaded.view();
     nlohmann::json j;
     j["sea_state"] = {{"omega_p_rad_s", sea.omega_p_rad_s}, {"amplitude_m", sea.amplitude_m}, {"sigma2", sea.sigma2},
                       {"drift_m2_s5", sea.drift_m2_s5}};
@@ -69,12 +72,9 @@ Command add_lookup_command(CLI::App& root) {
       }
     }
     std::string extra;
-    if (higher->count() || std::filesystem::exists(opt->higher_order_tables)) {
-      const codegen::LoadedHigherOrder t = codegen::load_higher_order(io::read_file(opt->higher_order_tables), opt->higher_order_tables);
-      runtime::DesignTableView with = view;
-      const runtime::HigherOrderTableView ho = t.columns.view();
-      with.higher_order = &ho;
-      const auto looked_up = runtime::lookup_design(with, runtime::FilterFamily::higher_order, sea.omega_p_rad_s,
+    if (loaded.higher_order) {
+      const codegen::LoadedHigherOrder& t = *loaded.higher_order;
+      const auto looked_up = runtime::lookup_design(view, runtime::FilterFamily::higher_order, sea.omega_p_rad_s,
                                                     sea.amplitude_m, sea.sigma2);
       const design::HigherOrderFilter f = sweep::filter_of(looked_up.design);
       const design::SpectralSea spectral = design::table_point_sea(sea, opt->design.options.lead_lag.jonswap_gamma);

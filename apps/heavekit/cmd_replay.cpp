@@ -12,6 +12,7 @@
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "sim/offline.h"
+#include "sim/noise_estimate.h"
 #include "sim/record.h"
 #include "sim/report.h"
 
@@ -96,9 +97,11 @@ Command add_replay_command(CLI::App& root) {
     if (shift >= n / 2) throw std::invalid_argument("--reference-delay " + std::to_string(o->reference_delay_s) + " s is too long for the record");
     accel.resize(n - shift);
     reference.erase(reference.begin(), reference.begin() + static_cast<std::ptrdiff_t>(shift));
+    // Always estimated, so that a given σn² can be compared with the record's own floor.
+    const sim::NoiseEstimate noise = sim::estimate_noise(accel, rate);
     options.sigma2_m2_s3 = o->sigma2          ? *o->sigma2
                            : o->noise_density ? units::sigma2_from_density_ug_per_sqrt_hz(*o->noise_density)
-                                              : std::max(sim::sigma2_from_record(accel, rate), 1e-12);
+                                              : std::max(noise.sigma2_m2_s3, 1e-12);
     if (o->omega_p) options.nominal_omega_p_rad_s = *o->omega_p;
     if (o->amplitude) options.nominal_amplitude_m = *o->amplitude;
     const double duration = static_cast<double>(accel.size()) / rate;
@@ -128,13 +131,28 @@ Command add_replay_command(CLI::App& root) {
                         {"duration_s", duration},
                         {"dominant_omega_rad_s", peak},
                         {"offline_yardstick", "zero-phase FFT double integration over 0.5-2 x dominant_omega_rad_s (non-causal)"},
-                        {"sigma2_source", o->sigma2 ? "--sigma2" : o->noise_density ? "--noise-density" : "estimated from the record"}};
+                        {"sigma2_source", o->sigma2 ? "--sigma2" : o->noise_density ? "--noise-density" : "estimated from the record"},
+                        {"noise_estimate",
+                         {{"sigma2_m2_s3", noise.sigma2_m2_s3},
+                          {"std_error_m2_s3", noise.std_error_m2_s3},
+                          {"resolved", noise.resolved},
+                          {"method", noise.method},
+                          {"warning", noise.warning},
+                          {"band_rad_s", {noise.band_low_rad_s, noise.band_high_rad_s}},
+                          {"tail_exponent", noise.tail_exponent},
+                          {"tail_share_at_top", noise.tail_share_at_top},
+                          {"line_bins", noise.line_bins},
+                          {"roll_off_rad_s", noise.roll_off_rad_s},
+                          {"quantization_m_s2", noise.quantization_m_s2}}}};
     if (o->evaluation.json) {
       std::cout << report.dump(2) << "\n";
     } else {
       std::cout << "replay " << o->csv << ": " << duration << " s at " << rate << " Hz, gravity " << gravity << ", σn² "
                 << options.sigma2_m2_s3 << " (" << report["record"]["sigma2_source"].get<std::string>() << ")\n"
-                << sim::report_text(report);
+                << "noise estimate: σn² " << noise.sigma2_m2_s3 << (noise.resolved ? " ± " : " (an upper bound; ± ")
+                << noise.std_error_m2_s3 << (noise.resolved ? "" : ")") << ", " << noise.method << "\n";
+      if (!noise.warning.empty()) std::cout << "noise estimate warning: " << noise.warning << "\n";
+      std::cout << sim::report_text(report);
     }
     return 0;
   };

@@ -195,7 +195,7 @@ Command add_sweep_higher_order_command(CLI::App& root) {
       best = std::min(best, p.rms_over_amplitude / p.start_rms_over_amplitude);
       worst = std::max(worst, p.rms_over_amplitude / p.start_rms_over_amplitude);
     }
-    const sweep::HigherOrderInterpolation& q = r.interpolation;
+    const sweep::HigherOrderLookupQuality& q = r.lookup_quality;
     std::ostringstream out;
     out << std::setprecision(4);
     out << "sweep-higher-order: order " << r.order << ", " << r.points.size() << " points (" << r.noise_number.size() << " ν × "

@@ -79,14 +79,23 @@ sim::RunOptions EvaluationCli::run_options() const {
   return o;
 }
 
-void add_causal_limit(nlohmann::json& report, const limit::LimitOptions& options, const std::string& sea) {
+void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const std::string& sea) {
+  // A check cheap enough for every run: the causal FIR at its first length only (limit/wiener.h).
+  options.fir_check = true;
+  options.fir_taps = options.fir_taps_max = 4000;
   const limit::LimitResult lim = limit::causal_limit(options);
   report["causal_limit"] = {{"causal_rms_m", lim.causal_rms_m},
                             {"noncausal_rms_m", lim.noncausal_rms_m},
                             {"sea", sea},
                             {"band_rad_s", {options.band_low_rad_s, options.band_high_rad_s}},
+                            {"check", {{"status", limit::to_string(lim.check)}, {"reason", lim.check_reason}}},
+                            {"fir_check", {{"rms_m", lim.fir.rms_m}, {"taps", lim.fir.taps}, {"rel_diff", lim.fir.rel_diff}}},
                             {"assumes", "the heave spectrum, σn² and an unknown constant bias; not the bias walk, "
                                         "scale error or quantization"}};
+  if (lim.check == limit::CheckStatus::failed) {
+    std::cerr << "heavekit: the causal limit failed its check (" << lim.check_reason << "); no multiples of it are reported\n";
+    return;
+  }
   for (auto& [name, f] : report["filters"].items()) {
     (void)name;
     if (!f["rms_m"].is_null()) f["rms_over_causal_limit"] = f["rms_m"].get<double>() / lim.causal_rms_m;
@@ -97,19 +106,11 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
                         const std::vector<double>& reference, double rate, bool remove_reference_mean,
                         const std::vector<double>& yardstick) {
   if (const std::string e = options.validate(); !e.empty()) throw std::invalid_argument(e);
-  const codegen::LoadedTables tables = codegen::load_tables(io::read_file(cli.tables), cli.tables);
-  runtime::DesignTableView view = tables.view();
-  std::optional<codegen::LoadedHigherOrder> higher;
-  runtime::HigherOrderTableView higher_view;
-  if (options.higher_order) {
-    higher = codegen::load_higher_order(io::read_file(cli.higher_order_tables), cli.higher_order_tables);
-    if (higher->columns.drift_m2_s5 != tables.drift_m2_s5)
-      throw std::invalid_argument(cli.higher_order_tables + ": built for drift q = " + std::to_string(higher->columns.drift_m2_s5) +
-                                  ", the tables for " + std::to_string(tables.drift_m2_s5) + " (another sensor)");
-    higher_view = higher->columns.view();
-    view.higher_order = &higher_view;
-  }
-  const std::vector<sim::FilterRun> runs = sim::run_filters(view, accelerometer, rate, options);
+  const codegen::LoadedDesignTables loaded =
+      codegen::load_design_tables(cli.tables, options.higher_order ? cli.higher_order_tables : std::string());
+  const codegen::LoadedTables& tables = loaded.tables;
+  const std::optional<codegen::LoadedHigherOrder>& higher = loaded.higher_order;
+  const std::vector<sim::FilterRun> runs = sim::run_filters(loaded.view(), accelerometer, rate, options);
   std::vector<sim::Score> scores;
   for (const auto& r : runs) scores.push_back(sim::score(r, reference, rate, remove_reference_mean));
   if (!cli.series_path.empty()) {

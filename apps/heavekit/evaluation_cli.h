@@ -38,7 +38,7 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
 
 // Adds report["causal_limit"] (limit/wiener.h for `options`, `sea` saying which sea) and
 // each filter's rms_over_causal_limit.
-void add_causal_limit(nlohmann::json& report, const limit::LimitOptions& options, const std::string& sea);
+void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const std::string& sea);
 
 // "a,b,c" -> {"a", "b", "c"}; throws std::invalid_argument naming `option` when empty.
 std::vector<std::string> split_comma_list(const std::string& text, const std::string& option);

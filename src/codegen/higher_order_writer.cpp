@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "codegen/cpp_emit.h"
+#include "io/atomic_file.h"
 
 namespace heavekit::codegen {
 
@@ -70,7 +71,7 @@ std::string higher_order_json(const sweep::SweepConfig& c, const sweep::HigherOr
   j["sea"] = "JONSWAP at ωp = 1 rad/s, Hs = 2√2 m (Ap = 1 m), band 0.35–4.8 rad/s; σn² = ν, q = β";
   j["axes"] = {{"noise_number", r.noise_number}, {"drift_number", r.drift_number}};
   j["index_order"] = "i_noise * drift_count + i_drift";
-  const sweep::HigherOrderInterpolation& q = r.interpolation;
+  const sweep::HigherOrderLookupQuality& q = r.lookup_quality;
   j["lookup_quality"] = {{"method", "nearest grid point in (log ν, log β); E of it against that filter re-optimized there"},
                          {"samples", q.samples},
                          {"max_rel_excess_E", q.max_rel_excess},
@@ -135,6 +136,26 @@ LoadedHigherOrder load_higher_order(const std::string& text, const std::string& 
   if (t.result.points.size() != t.result.noise_number.size() * t.result.drift_number.size() || t.result.points.empty())
     throw std::invalid_argument(name + ": the number of points does not match the axes");
   t.columns = sweep::columns_of(t.result, drift);
+  return t;
+}
+
+runtime::DesignTableView LoadedDesignTables::view() const {
+  runtime::DesignTableView v = tables.view();
+  if (higher_order) {
+    higher_view_ = higher_order->columns.view();
+    v.higher_order = &higher_view_;
+  }
+  return v;
+}
+
+LoadedDesignTables load_design_tables(const std::string& tables_path, const std::string& higher_order_path) {
+  LoadedDesignTables t;
+  t.tables = load_tables(io::read_file(tables_path), tables_path);
+  if (higher_order_path.empty()) return t;
+  t.higher_order = load_higher_order(io::read_file(higher_order_path), higher_order_path);
+  if (t.higher_order->columns.drift_m2_s5 != t.tables.drift_m2_s5)
+    throw std::invalid_argument(higher_order_path + ": built for drift q = " + std::to_string(t.higher_order->columns.drift_m2_s5) +
+                                ", " + tables_path + " for " + std::to_string(t.tables.drift_m2_s5) + " (another sensor)");
   return t;
 }
 

@@ -90,9 +90,7 @@ void polynomials(const Model& m, const T* x, std::vector<T>& num, std::vector<T>
 }
 
 template <class T>
-bool error_of(const Model& m, const T* x, T& out) {
-  std::vector<T> num, den;
-  polynomials(m, x, num, den);
+bool error_of_polynomials(const Model& m, const std::vector<T>& num, const std::vector<T>& den, T& out) {
   T noise, drift(0.0);
   if (phillips_integral(den, num, noise) != PhillipsStatus::ok) return false;
   if (m.sea->drift_m2_s5 > 0.0) {
@@ -112,13 +110,20 @@ bool error_of(const Model& m, const T* x, T& out) {
   return true;
 }
 
+template <class T>
+bool error_of(const Model& m, const T* x, T& out) {
+  std::vector<T> num, den;
+  polynomials(m, x, num, den);
+  return error_of_polynomials(m, num, den, out);
+}
+
 double objective(unsigned, const double* x, double*, void* data) {
   auto* m = static_cast<Model*>(data);
   ++m->evaluations;
-  double E = 0.0;
-  if (!error_of(*m, x, E)) return 1e30;
   std::vector<double> num, den;
   polynomials(*m, x, num, den);
+  double E = 0.0;
+  if (!error_of_polynomials(*m, num, den, E)) return 1e30;
   double peak = 0.0, excess = 0.0;
   error_gain(*m, num, den, peak, excess);
   return E / m->scale + 1e3 * excess;  // a penalty stiff enough to hold the cap within 0.1 %

@@ -11,13 +11,23 @@
 //                             transform; E = (1/2π)∫Φp dω − ∫_0^∞ |g|² dt
 //   delayed by D:             E = (1/2π)∫Φp dω − ∫_{−D}^∞ |g|² dt
 // Ψ is computed by the cepstrum: log Ψ = FFT(fold · IFFT(½ log Φaa)), on a symmetric grid of
-// N points over |ω| ≤ Ω. The bias constraint costs nothing in this limit: a zero at ω = 0 of
-// vanishing width removes b at vanishing cost (the price is a settling time that grows without
-// bound); the finite FIR check below shows the price at a finite length.
+// N points over |ω| ≤ Ω. The grid is periodic in ω, so this is the limit of the problem sampled
+// at Ω/π Hz (16 Hz by default): optimistic against the continuous one by O(π/Ω), at most 0.8 %
+// on the checked grid (docs/limit.md). The bias constraint costs nothing in this limit: a zero
+// at ω = 0 of vanishing width removes b at vanishing cost (the price is a settling time that
+// grows without bound); the finite FIR check below shows the price at a finite length.
 //
-// The check: the causal FIR Wiener filter of `fir_taps` taps at `fir_rate_hz`, solved from the
-// same correlations (Levinson), with the bias constraints as Lagrange conditions Σh = 0
-// (and Σ k h_k = 0 for a ramp). It converges to the causal limit from above as taps grow.
+// Band edges: a sharp cut in S makes log Φaa jump, its cepstrum and g(t) decay only as 1/t,
+// and the grid cannot resolve them (a cut at 0.8 ωp put the limit 10 % above a causal FIR).
+// So S is rolled off outside the band by a raised cosine over `edge_taper` of each edge
+// frequency.
+//
+// The check: causal FIR Wiener filters at the grid's rate, solved from the same correlations
+// (Levinson), with the bias constraints as Lagrange conditions Σh = 0 (and Σ k h_k = 0 for a
+// ramp): one for p(t) and, with a delay, one of lag D for p(t − D). They solve the same sampled
+// problem with fewer degrees of freedom, so they cannot beat the limits: one more than 0.5 %
+// below proves a limit wrong. One more than 5 % above is too short to say, and is lengthened
+// (doubled, up to fir_taps_max plus the lag).
 #include <functional>
 #include <string>
 
@@ -27,18 +37,44 @@ enum class Bias { none, constant, ramp };
 const char* to_string(Bias b);
 Bias bias_from_string(const std::string& name);  // throws std::invalid_argument
 
+// The band a sea's spectrum is taken over when none is given: the paper's wave band
+// 0.2–3 rad/s, widened to the simulator's 0.35–4.8 ωp where that reaches further, so that
+// neither edge cuts near the peak (JONSWAP at 0.35 ωp is below 1e-30 of its peak).
+struct Band {
+  double low_rad_s = 0.0, high_rad_s = 0.0;
+};
+Band default_band(double omega_p_rad_s);
+
+// The grid's Ω for a band: 16π rad/s (a 16 Hz grid), or the next multiple of it that holds
+// twice the tapered band's top.
+double grid_omega_max(double band_high_rad_s, double edge_taper);
+
 struct LimitOptions {
   std::function<double(double)> heave_density;  // one-sided S(ω) [m²·s/rad]
-  double band_low_rad_s = 0.2, band_high_rad_s = 3.0;  // S is taken as 0 outside
+  double band_low_rad_s = 0.2, band_high_rad_s = 3.0;  // S is taken as 0 outside (past the taper)
+  double edge_taper = 0.01;    // roll-off outside each edge, as a fraction of its frequency
   double sigma2 = 1e-6;        // σn² [(m/s²)²·s]
   Bias bias = Bias::constant;
   double delay_s = 0.0;        // for the delayed estimate
   int log2_points = 21;        // N = 2^log2_points
   double omega_max_rad_s = 16.0 * 3.14159265358979323846;  // Ω; grid time step π/Ω = 1/16 s
   bool fir_check = true;
-  double fir_rate_hz = 8.0;    // must divide 16 Ω/π... : Ω/π an integer multiple of it
-  int fir_taps = 4000;
+  double fir_rate_hz = 16.0;   // Ω/π an integer multiple of it; at Ω/π both solve one problem
+  int fir_taps = 8000;         // the causal check's first length (500 s)
+  int fir_taps_max = 32000;    // lengthened up to this (plus the lag for the delayed check)
   std::string validate() const;  // empty when valid, else names the field and value
+};
+
+// The limit's self-check: passed, failed (a limit is wrong), or skipped (not run, or a
+// FIR at its longest still too far above to say).
+enum class CheckStatus { passed, failed, skipped };
+const char* to_string(CheckStatus s);
+
+struct FirCheck {
+  bool checked = false;
+  int taps = 0;
+  double rms_m = 0.0, unconstrained_rms_m = 0.0;
+  double rel_diff = 0.0;  // (fir − limit)/limit
 };
 
 struct LimitResult {
@@ -47,10 +83,10 @@ struct LimitResult {
   double delayed_rms_m = 0.0;    // the same, estimating p(t − D)
   double noncausal_rms_m = 0.0;  // Wiener smoother, infinite delay
   double parseval_rel_error = 0.0;  // ∫|g|²dt against (1/2π)∫|G|²dω: the grid's accuracy
-  bool fir_checked = false;
-  double fir_rms_m = 0.0;          // the FIR check, bias constraints included
-  double fir_unconstrained_rms_m = 0.0;
-  double fir_rel_diff = 0.0;       // (fir − causal)/causal
+  FirCheck fir;                  // the causal FIR, bias constraints included
+  FirCheck delayed_fir;          // lag D, when delay_s > 0
+  CheckStatus check = CheckStatus::skipped;
+  std::string check_reason;
 };
 
 LimitResult causal_limit(const LimitOptions& options);

@@ -3,7 +3,8 @@
 #include <cmath>
 #include <complex>
 #include <stdexcept>
-#include <unsupported/Eigen/FFT>
+
+#include "core/fft.h"
 
 namespace heavekit::sim {
 
@@ -13,10 +14,7 @@ std::vector<std::complex<double>> centred_spectrum(const std::vector<double>& a)
   for (double x : a) mean += x / static_cast<double>(a.size());
   std::vector<double> centred(a.size());
   for (std::size_t k = 0; k < a.size(); ++k) centred[k] = a[k] - mean;
-  Eigen::FFT<double> fft;
-  std::vector<std::complex<double>> spectrum;
-  fft.fwd(spectrum, centred);
-  return spectrum;
+  return fft::forward(centred);
 }
 }  // namespace
 
@@ -41,11 +39,7 @@ std::vector<double> zero_phase_heave(const std::vector<double>& a, double rate, 
     const double omega = 2.0 * M_PI * rate * bin / n;
     spectrum[k] = omega >= lo && omega <= hi ? -spectrum[k] / (omega * omega) : 0.0;
   }
-  std::vector<double> x;
-  Eigen::FFT<double> fft;
-  fft.inv(x, spectrum);
-  x.resize(a.size());
-  return x;
+  return fft::inverse_real(spectrum);
 }
 
 double rms_difference(const std::vector<double>& estimate, const std::vector<double>& reference, std::size_t begin,
@@ -69,12 +63,10 @@ RecordSpectrum welch_heave_spectrum(const std::vector<double>& heave, double rat
     window[k] = 0.5 - 0.5 * std::cos(2.0 * M_PI * double(k) / double(n));
     window_power += window[k] * window[k];
   }
-  Eigen::FFT<double> fft;
-  std::vector<std::complex<double>> spectrum;
   int segments = 0;
   for (std::size_t start = 0; start + n <= heave.size(); start += n / 2, ++segments) {
     for (std::size_t k = 0; k < n; ++k) segment[k] = (heave[start + k] - mean) * window[k];
-    fft.fwd(spectrum, segment);
+    const fft::Spectrum spectrum = fft::forward(segment);
     for (std::size_t k = 0; k <= n / 2; ++k) power[k] += std::norm(spectrum[k]);
   }
   RecordSpectrum r;
@@ -117,6 +109,7 @@ limit::LimitOptions limit_options_from_reference(const RecordSpectrum& s, double
   };
   o.band_low_rad_s = s.band_low_rad_s;
   o.band_high_rad_s = s.band_high_rad_s;
+  o.omega_max_rad_s = limit::grid_omega_max(o.band_high_rad_s, o.edge_taper);
   o.sigma2 = sigma2;
   o.bias = limit::Bias::constant;
   o.fir_check = false;

@@ -27,7 +27,7 @@ struct RecordSpectrum {
 RecordSpectrum welch_heave_spectrum(const std::vector<double>& heave_m, double sample_rate_hz);
 
 // The causal limit's inputs for a record: its reference's Welch spectrum over that band,
-// the σn² the designs assume, an unknown constant bias; no FIR check.
+// the σn² the designs assume, an unknown constant bias.
 limit::LimitOptions limit_options_from_reference(const RecordSpectrum& spectrum, double sigma2);
 
 // RMS of estimate − (reference − its mean) over [begin, end).

@@ -26,13 +26,4 @@ double regular_time_step(const std::vector<double>& t, const std::string& file, 
   return dt;
 }
 
-double sigma2_from_record(const std::vector<double>& a, double rate) {
-  if (a.size() < 3 || !(rate > 0.0)) return 0.0;
-  double mean = 0.0, square = 0.0;
-  for (std::size_t k = 1; k < a.size(); ++k) mean += a[k] - a[k - 1];
-  mean /= static_cast<double>(a.size() - 1);
-  for (std::size_t k = 1; k < a.size(); ++k) square += std::pow(a[k] - a[k - 1] - mean, 2);
-  return square / static_cast<double>(a.size() - 2) / 2.0 / rate;
-}
-
 }  // namespace heavekit::sim

@@ -10,8 +10,5 @@ namespace heavekit::sim {
 // number: header = 1) and column of the first problem.
 double regular_time_step(const std::vector<double>& time_s, const std::string& file, const std::string& column);
 
-// σn² from the record: the first difference of a signal sampled far above its band is
-// almost all noise, var(Δa) = 2σd², σn² = σd² / fs (core/units.h).
-double sigma2_from_record(const std::vector<double>& acceleration_m_s2, double sample_rate_hz);
 
 }  // namespace heavekit::sim

@@ -162,12 +162,18 @@ std::string report_text(const nlohmann::json& r) {
   }
   if (r.contains("causal_limit")) {
     out << "causal limit (Wiener-Kolmogorov; " << r["causal_limit"]["sea"].get<std::string>() << ", its σn², a constant bias): "
-        << num(r["causal_limit"]["causal_rms_m"], "%.4f") << " m; RMS as a multiple of it:";
-    for (const std::string& name : reported_names()) {
-      if (r.at("filters").contains(name) && r["filters"][name].contains("rms_over_causal_limit"))
-        out << " " << name << " " << num(r["filters"][name]["rms_over_causal_limit"], "%.1f");
+        << num(r["causal_limit"]["causal_rms_m"], "%.4f") << " m";
+    const nlohmann::json& check = r["causal_limit"]["check"];
+    if (check.value("status", "") == "failed") {
+      out << "; its check failed, so no multiples of it: " << check.value("reason", "") << "\n";
+    } else {
+      out << "; RMS as a multiple of it:";
+      for (const std::string& name : reported_names()) {
+        if (r.at("filters").contains(name) && r["filters"][name].contains("rms_over_causal_limit"))
+          out << " " << name << " " << num(r["filters"][name]["rms_over_causal_limit"], "%.1f");
+      }
+      out << "\n";
     }
-    out << "\n";
   }
   if (r.contains("truth"))
     out << "truth: wp " << num(r["truth"]["omega_p_rad_s"], "%.3f") << " rad/s, Ap " << num(r["truth"]["amplitude_m"], "%.3f")

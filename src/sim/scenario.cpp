@@ -210,7 +210,7 @@ limit::LimitOptions limit_options(const Scenario& s) {
   o.heave_density = [sp, vessel](double w) { return sp.density(w) * std::norm(vessel.at(w)); };
   o.band_low_rad_s = s.band_low_rad_s();
   o.band_high_rad_s = s.band_high_rad_s();
-  o.omega_max_rad_s = std::max(16.0 * M_PI, std::ceil(2.0 * o.band_high_rad_s / (16.0 * M_PI)) * 16.0 * M_PI);
+  o.omega_max_rad_s = limit::grid_omega_max(o.band_high_rad_s, o.edge_taper);
   o.sigma2 = std::max(s.imu.sigma2_m2_s3, 1e-14);
   o.bias = limit::Bias::constant;
   o.fir_check = false;

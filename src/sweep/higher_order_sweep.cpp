@@ -67,7 +67,6 @@ HigherOrderPoint higher_order_point(const SweepConfig& c, double noise_number, d
   p.rms_over_amplitude = d.spectral_rms_m;
   p.start_rms_over_amplitude = d.start_rms_m;
   p.evaluations = d.evaluations;
-  p.warm_start_used = d.warm_start_used;
   return p;
 }
 
@@ -114,7 +113,7 @@ design::HigherOrderFilter filter_of(const runtime::FilterDesign<double>& d) {
   return f;
 }
 
-design::HigherOrderFilter interpolated_filter(const runtime::HigherOrderTableView& view, double noise_number,
+design::HigherOrderFilter nearest_point_filter(const runtime::HigherOrderTableView& view, double noise_number,
                                               double drift_number, double& omega_c_ratio) {
   // The runtime's own code, at ωp = 1, Ap = 1, where ν = σn² and β = q.
   runtime::HigherOrderTableView at_unit = view;
@@ -181,7 +180,7 @@ HigherOrderSweepResult run_higher_order_sweep(const SweepConfig& c, int jobs,
                                : r.drift_number.front();
     where_nu[s] = nu, where_beta[s] = beta;
     double ratio = 0.0;
-    const design::HigherOrderFilter f = interpolated_filter(view, nu, beta, ratio);
+    const design::HigherOrderFilter f = nearest_point_filter(view, nu, beta, ratio);
     const design::SpectralSea sea = design::table_point_sea({1.0, 1.0, nu, beta}, c.design.lead_lag.jonswap_gamma);
     const design::SpectralError looked_up = design::spectral_error(f.transfer_function(), sea);
     const HigherOrderPoint direct = higher_order_point(c, nu, beta, &f);
@@ -190,7 +189,7 @@ HigherOrderSweepResult run_higher_order_sweep(const SweepConfig& c, int jobs,
     rms[s] = direct.rms_over_amplitude;
     tick();
   });
-  HigherOrderInterpolation& q = r.interpolation;
+  HigherOrderLookupQuality& q = r.lookup_quality;
   q.samples = static_cast<int>(extra);
   std::vector<double> useful;
   for (std::size_t s = 0; s < extra; ++s) {

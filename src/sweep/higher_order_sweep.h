@@ -25,12 +25,12 @@ struct HigherOrderPoint {
   double rms_over_amplitude = 0.0;   // √E / Ap
   double start_rms_over_amplitude = 0.0;  // the same for the pole-zero start
   int evaluations = 0;
-  bool warm_start_used = false;
 };
 
-struct HigherOrderInterpolation {
+// The nearest-point look-up's cost off the grid: E(nearest point's design)/E(optimized there) − 1.
+struct HigherOrderLookupQuality {
   int samples = 0;
-  double max_rel_excess = 0.0, median_rel_excess = 0.0;  // E(interpolated)/E(optimized there) − 1
+  double max_rel_excess = 0.0, median_rel_excess = 0.0;
   double worst_noise_number = 0.0, worst_drift_number = 0.0;
   int unstable = 0;
   // Where the filter is worth having: √E below 10 % of Ap (the table spans sea states no
@@ -43,7 +43,7 @@ struct HigherOrderSweepResult {
   int order = 8;
   std::vector<double> noise_number, drift_number;  // the axes (log spaced; β = {0} without drift)
   std::vector<HigherOrderPoint> points;            // index i_noise · n_drift + i_drift
-  HigherOrderInterpolation interpolation;
+  HigherOrderLookupQuality lookup_quality;
 };
 
 std::vector<double> noise_number_axis(const SweepConfig& config);
@@ -74,7 +74,7 @@ HigherOrderColumns columns_of(const HigherOrderSweepResult& result, double drift
 design::HigherOrderFilter filter_of(const runtime::FilterDesign<double>& d);
 
 // The filter the runtime's own lookup gives at (ν, β), at ωp = 1 rad/s.
-design::HigherOrderFilter interpolated_filter(const runtime::HigherOrderTableView& view, double noise_number,
+design::HigherOrderFilter nearest_point_filter(const runtime::HigherOrderTableView& view, double noise_number,
                                               double drift_number, double& omega_c_ratio);
 
 }  // namespace heavekit::sweep

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "io/csv.h"
+#include "sim/noise_estimate.h"
 #include "sim/record.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -18,7 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (double x : column)
         if (!std::isfinite(x)) __builtin_trap();
     const double dt = heavekit::sim::regular_time_step(columns[0], "fuzz.csv", "t");
-    if (!(dt > 0.0) || !std::isfinite(heavekit::sim::sigma2_from_record(columns[1], 1.0 / dt))) __builtin_trap();
+    if (!(dt > 0.0) || !std::isfinite(heavekit::sim::estimate_noise(columns[1], 1.0 / dt).sigma2_m2_s3)) __builtin_trap();
   } catch (const std::invalid_argument&) {
   }
   return 0;

@@ -35,12 +35,7 @@ void exercise(Reader& in) {
   static const double rates[] = {10, 50, 100, 200, 1000};
   static const FilterFamily families[] = {FilterFamily::standard, FilterFamily::lead_lag, FilterFamily::zero_displacement,
                                           FilterFamily::pole_zero, FilterFamily::higher_order};
-  static const HigherOrderTableView higher = view_of_higher_order<heavekit::tables::higher_order::Table>();
-  static const DesignTableView view = [] {
-    DesignTableView v = view_of<heavekit::tables::Table>();
-    v.higher_order = &higher;
-    return v;
-  }();
+  static const DesignTableView view = view_with_higher_order<heavekit::tables::Table, heavekit::tables::higher_order::Table>();
   AdaptiveOptions<T> o;
   o.family = families[in.byte() % 5];
   o.sample_rate_hz = T(rates[in.byte() % 5]);

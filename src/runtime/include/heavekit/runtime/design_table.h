@@ -204,4 +204,14 @@ HigherOrderTableView view_of_higher_order() noexcept {
   return v;
 }
 
+// Both generated headers in one view: view_with_higher_order<tables::Table, tables::higher_order::Table>().
+// The higher-order view is a function-local static, so the returned view stays valid.
+template <class Table, class HigherOrderTable>
+DesignTableView view_with_higher_order() noexcept {
+  static const HigherOrderTableView higher = view_of_higher_order<HigherOrderTable>();
+  DesignTableView v = view_of<Table>();
+  v.higher_order = &higher;
+  return v;
+}
+
 }  // namespace heavekit::runtime
