@@ -25,6 +25,7 @@ add_library(heavekit_design STATIC
   design/shaping_filter.cpp
   design/higher_order.cpp
   limit/wiener.cpp
+  limit/from_start.cpp
   codegen/design_json.cpp
   design/ipopt_solver.cpp
   io/sha256.cpp
@@ -43,6 +44,8 @@ add_library(heavekit_design STATIC
   sim/offline.cpp
   sim/record.cpp
   sim/noise_estimate.cpp
+  sim/welch.cpp
+  sim/events.cpp
   io/csv.cpp
   io/parse.cpp
   io/atomic_file.cpp

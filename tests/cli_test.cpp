@@ -208,3 +208,13 @@ TEST_CASE("limit: a check that fails exits 3 and says why on stderr; the default
   CHECK(k["delayed_fir_check"]["rel_diff"].get<double>() > -0.005);
   CHECK(k["delayed_rms_m"].get<double>() == Approx(0.00276).epsilon(0.02));  // the issue's --band 0.1,3 figure
 }
+
+TEST_CASE("limit --from-start --json: the error against time after power-on, settling on the fitted sea's limit") {
+  const auto r = run_cli("limit --hs 4 --tp 11 --sigma2 1e-6 --no-check --from-start --from-start-duration 300 --json");
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out)["from_start"];
+  CHECK(j["t_s"].size() == 301);
+  CHECK(j["heave_rms_m"][0].get<double>() > 10.0 * j["settled_rms_m"].get<double>());
+  CHECK(j["settled_rms_m"].get<double>() == Approx(j["limit_of_fit_rms_m"].get<double>()).epsilon(0.02));
+  CHECK(j["bias_prior_m_s2"] == 0.03);
+}

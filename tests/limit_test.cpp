@@ -2,6 +2,7 @@
 // computation, the ordering of the bounds, and the discretization's direction.
 #include <catch2/catch.hpp>
 
+#include "limit/from_start.h"
 #include "limit/wiener.h"
 #include "sea/spectra.h"
 #include "test_support.h"
@@ -156,4 +157,26 @@ TEST_CASE("a FIR below the grid's rate cannot judge the limit, and says so") {
   CHECK(r.fir.rel_diff < -0.005);  // the coarser problem beats the 16 Hz limit...
   CHECK(r.check == limit::CheckStatus::skipped);  // ...which proves nothing
   CHECK_THAT(r.check_reason, Catch::Contains("coarser problem"));
+}
+
+TEST_CASE("from power-on: the Kalman yardstick settles on the fitted sea's causal limit, and never rises") {
+  limit::FromStartOptions o;
+  const double wp = sea::omega_p_from_period(11.0);
+  o.sea.heave_density = [wp](double w) { return sea::jonswap(w, 4.0, wp, 3.3); };
+  o.sea.band_low_rad_s = 0.2;
+  o.sea.band_high_rad_s = 3.0;
+  o.sea.omega_p_rad_s = wp;
+  o.sea.sigma2 = 1e-6;
+  o.duration_s = 600.0;
+  const limit::FromStartResult r = limit::error_from_start(o);
+  // Two independent methods on one spectrum: the Riccati recursion against the cepstrum.
+  CHECK(rel_diff(r.settled_rms_m, r.limit_of_fit_rms_m) < 0.01);
+  CHECK(r.settled_rms_m >= r.limit_of_fit_rms_m * (1 - 1e-3));
+  for (std::size_t i = 1; i < r.heave_rms_m.size(); ++i) CHECK(r.heave_rms_m[i] <= r.heave_rms_m[i - 1] * (1 + 1e-9));
+  CHECK(r.heave_rms_m.front() < 1.0);           // below the heave's own RMS (1.0 m)
+  CHECK(r.bias_rms_m_s2.front() == Approx(0.03).epsilon(0.02));
+  CHECK(r.bias_rms_m_s2[120] < 5e-4);           // the bias known to 0.5 mm/s² within two minutes
+  CHECK(r.time_to_within_10pct_s < 180.0);
+  o.bias_prior_m_s2 = -1.0;
+  CHECK_THAT(o.validate(), Catch::Contains("bias_prior_m_s2"));
 }

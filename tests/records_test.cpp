@@ -114,7 +114,7 @@ TEST_CASE("a 2-hour 100 Hz record of prime length: its dominant frequency in sec
 TEST_CASE("σn² from a record of a sea cut at 3.2 rad/s: within 10 % at 10 and 100 Hz, Tp 5-20 s, σn² 1e-8 to 1e-3") {
   for (double rate : {10.0, 100.0})
     for (double sigma2 : {1e-8, 1e-6, 1e-3})
-      for (double tp : {5.0, 12.0, 20.0}) {
+      for (double tp : {5.0, 8.0, 12.0, 16.0, 20.0}) {
         RecordOptions o;
         o.rate_hz = rate, o.sigma2 = sigma2, o.tp_s = tp;
         const sim::NoiseEstimate e = sim::estimate_noise(record(o), rate);

@@ -8,6 +8,7 @@
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "sim/offline.h"
+#include "sim/report.h"
 #include "test_support.h"
 
 using heavekit::test::run_cli;
@@ -167,4 +168,41 @@ TEST_CASE("replay: bad records name the row and column, exit 2") {
   CHECK(fixed.exit_code == 2);
   CHECK_THAT(fixed.err, Catch::Contains("--omega-p"));
   std::remove(path.c_str());
+}
+
+TEST_CASE("simulate checks its limit (JSON causal_limit.check); a failed check prints no multiples of it") {
+  const auto r = run_cli("simulate --scenario constant-bias --filters pole-zero --json", HEAVEKIT_SOURCE_DIR);
+  REQUIRE(r.exit_code == 0);
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  CHECK(j["causal_limit"]["check"]["status"] == "passed");
+  CHECK(j["causal_limit"]["fir_check"]["rel_diff"].get<double>() > -0.005);
+  CHECK(j["filters"]["pole_zero"].contains("rms_over_causal_limit"));
+  CHECK_THAT(heavekit::sim::report_text(j), Catch::Contains("RMS as a multiple of it"));
+  j["causal_limit"]["check"] = {{"status", "failed"}, {"reason", "a FIR beat it"}};
+  const std::string text = heavekit::sim::report_text(j);
+  CHECK_THAT(text, Catch::Contains("its check failed, so no multiples of it: a FIR beat it"));
+  CHECK_THAT(text, !Catch::Contains("RMS as a multiple"));
+}
+
+TEST_CASE("simulate --bias-steps and the transients scenario: every filter's events in the JSON, and the fixed window") {
+  const auto bad = run_cli("simulate --scenario constant-bias --bias-steps 1300:x", HEAVEKIT_SOURCE_DIR);
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.err, Catch::Contains("--bias-steps") && Catch::Contains("1300:x"));
+  const auto unordered = run_cli("simulate --scenario constant-bias --bias-steps 900:0.1,600:0.1", HEAVEKIT_SOURCE_DIR);
+  CHECK(unordered.exit_code == 2);
+  CHECK_THAT(unordered.err, Catch::Contains("bias_steps[1].t_s"));
+  const auto r = run_cli("simulate --scenario transients --filters pole-zero --json", HEAVEKIT_SOURCE_DIR);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["fixed_window_s"][0] == 1600.0);
+  CHECK(j["scenario"]["imu"]["bias_steps"].size() == 2);
+  const auto& f = j["filters"]["pole_zero"];
+  CHECK(f["rms_fixed_window_m"].get<double>() > 0.0);
+  REQUIRE(f["events"].size() == 3);
+  for (const auto& e : f["events"]) {
+    CHECK(e["peak_error_m"].get<double>() >= e["rms_first_60s_m"].get<double>());
+    CHECK(e["reference_rms_m"].get<double>() > 0.0);
+  }
+  // The +0.1 m/s² step leaves the largest error: ten times the 1 mg step's.
+  CHECK(f["events"][1]["peak_error_m"].get<double>() > 5.0 * f["events"][2]["peak_error_m"].get<double>());
 }

@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "core/units.h"
 #include "evaluation_cli.h"
+#include "limit/from_start.h"
 #include "limit/wiener.h"
 #include "sea/spectra.h"
 
@@ -22,7 +23,8 @@ Command add_limit_command(CLI::App& root) {
     std::string spectrum = "jonswap", bias = "constant", out;
     int taps = 8000;
     double fir_rate = 16.0, edge_taper = 0.01;
-    bool no_check = false, json = false;
+    bool no_check = false, json = false, from_start = false;
+    double bias_prior = 0.03, from_start_duration = 600.0;
   };
   auto o = std::make_shared<Options>();
   CLI::App* app = root.add_subcommand("limit", "The best causal linear estimator's RMS error for a sea and a sensor (Wiener-Kolmogorov)");
@@ -44,6 +46,14 @@ Command add_limit_command(CLI::App& root) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.5));
   app->add_flag("--no-check", o->no_check, "skip the FIR check");
+  app->add_flag("--from-start", o->from_start,
+                "also the optimal estimator's error against time after power-on (Kalman on the fitted sea, bias unknown)");
+  app->add_option("--bias-prior", o->bias_prior, "with --from-start: 1σ of the unknown turn-on bias [m/s²]")
+      ->capture_default_str()
+      ->check(finite_in(0, 5));
+  app->add_option("--from-start-duration", o->from_start_duration, "with --from-start: how long after power-on [s]")
+      ->capture_default_str()
+      ->check(finite_in(10, 7200));
   app->add_flag("--json", o->json, "print JSON");
   app->add_option("--out", o->out, "write to this file (atomically) instead of stdout");
   auto run = [o]() {
@@ -109,6 +119,39 @@ Command add_limit_command(CLI::App& root) {
       text << "check: FIR Wiener of lag " << o->delay << " s, " << r.delayed_fir.taps << " taps: " << r.delayed_fir.rms_m << " m ("
            << std::showpos << 100.0 * r.delayed_fir.rel_diff << std::noshowpos << " %)\n";
     text << "check " << limit::to_string(r.check) << ": " << r.check_reason << "\n";
+    if (o->from_start) {
+      limit::FromStartOptions fs;
+      fs.sea.heave_density = options.heave_density;
+      fs.sea.band_low_rad_s = options.band_low_rad_s;
+      fs.sea.band_high_rad_s = options.band_high_rad_s;
+      fs.sea.omega_p_rad_s = omega_p;
+      fs.sea.sigma2 = sigma2;
+      fs.bias_prior_m_s2 = o->bias_prior;
+      fs.duration_s = o->from_start_duration;
+      const limit::FromStartResult f = limit::error_from_start(fs);
+      j["from_start"] = {{"t_s", f.t_s},
+                         {"heave_rms_m", f.heave_rms_m},
+                         {"bias_rms_m_s2", f.bias_rms_m_s2},
+                         {"settled_rms_m", f.settled_rms_m},
+                         {"time_to_within_10pct_s", f.time_to_within_10pct_s},
+                         {"limit_of_fit_rms_m", f.limit_of_fit_rms_m},
+                         {"bias_prior_m_s2", o->bias_prior},
+                         {"shaping_fit", {{"hs_rel_error", f.shaping.hs_rel_error},
+                                          {"spectrum_rel_rms_error", f.shaping.spectrum_rel_rms_error}}},
+                         {"method", "Kalman filter on the fitted shaping filter (8 poles) with a bias state, from the sea's "
+                                    "stationary covariance; 16 Hz samples"}};
+      text << "from power-on (Kalman on the fitted sea, bias unknown, 1σ " << o->bias_prior << " m/s²):\n"
+           << "  t [s]   heave RMS [m]   bias RMS [m/s²]\n";
+      for (double t : {0.0, 10.0, 20.0, 30.0, 60.0, 90.0, 120.0, 180.0, 300.0, 600.0, 1200.0, 3600.0}) {
+        const auto i = static_cast<std::size_t>(t);
+        if (i >= f.t_s.size()) break;
+        char row[96];
+        std::snprintf(row, sizeof row, "  %5.0f   %13.5g   %15.3g\n", f.t_s[i], f.heave_rms_m[i], f.bias_rms_m_s2[i]);
+        text << row;
+      }
+      text << "  settled " << f.settled_rms_m << " m (the fitted spectrum's causal limit: " << f.limit_of_fit_rms_m
+           << " m), within 10 % of it from " << f.time_to_within_10pct_s << " s\n";
+    }
     emit(o->json ? j.dump(2) + "\n" : text.str(), o->out);
     if (r.check == limit::CheckStatus::failed) {
       std::cerr << "heavekit limit: the check failed: " << r.check_reason << "\n";

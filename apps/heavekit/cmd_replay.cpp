@@ -113,7 +113,8 @@ Command add_replay_command(CLI::App& root) {
     for (std::size_t k = 0; k < accel.size(); ++k) motion[k] = accel[k] - units::standard_gravity_m_s2;
     const double peak = o->omega_p ? *o->omega_p : sim::dominant_frequency(motion, rate, 0.15);
     const std::vector<double> yardstick = sim::zero_phase_heave(motion, rate, 0.5 * peak, 2.0 * peak);
-    nlohmann::json report = evaluate(o->evaluation, options, accel, reference, rate, true, yardstick);
+    const std::vector<sim::Event> power_on{{"power_on", 0.0, 0.0, 0.0}};
+    nlohmann::json report = evaluate(o->evaluation, options, accel, reference, rate, true, power_on, yardstick);
     if (!o->no_limit) {
       // The best causal linear estimator had it known the reference heave's spectrum (Welch)
       // and the σn² the designs assume: an optimistic limit (the sensor's other errors aside).

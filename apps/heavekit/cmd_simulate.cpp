@@ -9,6 +9,7 @@
 #include "core/units.h"
 #include "evaluation_cli.h"
 #include "limit/wiener.h"
+#include "sim/events.h"
 #include "sim/report.h"
 #include "sim/scenario.h"
 
@@ -26,8 +27,28 @@ struct SimulateOptions {
   std::optional<double> noise_density, sigma2, noise_per_sample, bias, bias_walk, scale_error, quantization;
   std::optional<double> change_hs, change_tp, change_start, change_duration;
   std::optional<double> design_sigma2;
+  std::optional<std::string> bias_steps;
   EvaluationCli evaluation;
 };
+
+// "T:B[,T:B…]" (seconds : m/s²) -> steps; throws naming the option and the bad item.
+std::vector<sim::BiasStep> parse_bias_steps(const std::string& text) {
+  std::vector<sim::BiasStep> steps;
+  for (const std::string& item : split_comma_list(text, "--bias-steps")) {
+    const auto colon = item.find(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument("no colon");
+      std::size_t used_t = 0, used_b = 0;
+      const std::string t = item.substr(0, colon), b = item.substr(colon + 1);
+      sim::BiasStep step{std::stod(t, &used_t), std::stod(b, &used_b)};
+      if (used_t != t.size() || used_b != b.size()) throw std::invalid_argument("trailing characters");
+      steps.push_back(step);
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--bias-steps: '" + item + "' is not T:B (seconds : m/s², e.g. 1300:0.1)");
+    }
+  }
+  return steps;
+}
 
 template <class T>
 void set_if(const std::optional<T>& value, T& field) {
@@ -59,6 +80,7 @@ sim::Scenario build(const SimulateOptions& o) {
   set_if(o.bias_walk, s.imu.bias_random_walk_m2_s5);
   set_if(o.scale_error, s.imu.scale_error);
   set_if(o.quantization, s.imu.quantization_m_s2);
+  if (o.bias_steps) s.imu.bias_steps = parse_bias_steps(*o.bias_steps);
   if (o.change_hs || o.change_tp || o.change_start || o.change_duration) {
     if (s.changes.empty()) s.changes.push_back(sim::SeaStateChange{s.sea, s.duration_s / 2.0, 300.0});
     sim::SeaStateChange& change = s.changes.front();  // the options set the (first) change
@@ -101,6 +123,7 @@ Command add_simulate_command(CLI::App& root) {
       ->check(finite_in(0, 100));
   app->add_option("--bias", o->bias, "turn-on bias [m/s²]")->check(finite_in(-5, 5));
   app->add_option("--bias-walk", o->bias_walk, "bias random walk intensity q_b [(m/s²)²/s]")->check(finite_in(0, 1));
+  app->add_option("--bias-steps", o->bias_steps, "bias steps T:B[,T:B...] (seconds : m/s²), in time order");
   app->add_option("--scale-error", o->scale_error, "scale factor error ε of eq. (1)")->check(finite_in(-0.5, 0.5));
   app->add_option("--quantization", o->quantization, "quantization step [m/s²] (0: none)")->check(finite_in(0, 0.99));
   app->add_option("--change-hs", o->change_hs, "Hs the sea changes to [m]")->check(finite_in(0, 30));
@@ -127,7 +150,8 @@ Command add_simulate_command(CLI::App& root) {
     const auto start = std::chrono::steady_clock::now();
     const sim::Trial trial = sim::run_trial(s);
     const auto synthesized = std::chrono::steady_clock::now();
-    nlohmann::json report = evaluate(o->evaluation, options, trial.accelerometer_m_s2, trial.truth.heave_m, s.sample_rate_hz, false);
+    nlohmann::json report =
+        evaluate(o->evaluation, options, trial.accelerometer_m_s2, trial.truth.heave_m, s.sample_rate_hz, false, sim::events_of(s));
     const auto done = std::chrono::steady_clock::now();
     const double synthesis_s = std::chrono::duration<double>(synthesized - start).count();
     const double filters_s = std::chrono::duration<double>(done - synthesized).count();

@@ -104,7 +104,7 @@ void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const
 
 nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const std::vector<double>& accelerometer,
                         const std::vector<double>& reference, double rate, bool remove_reference_mean,
-                        const std::vector<double>& yardstick) {
+                        const std::vector<sim::Event>& events, const std::vector<double>& yardstick) {
   if (const std::string e = options.validate(); !e.empty()) throw std::invalid_argument(e);
   const codegen::LoadedDesignTables loaded =
       codegen::load_design_tables(cli.tables, options.higher_order ? cli.higher_order_tables : std::string());
@@ -119,6 +119,22 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
   }
   nlohmann::json report;
   report["filters"] = sim::filters_report(runs, scores);
+  const sim::Window window = sim::fixed_window(events, static_cast<double>(accelerometer.size()) / rate);
+  for (const auto& r : runs) {
+    nlohmann::json& f = report["filters"][r.name()];
+    const double fixed = sim::rms_over(r.heave_m, reference, rate, window, remove_reference_mean);
+    f["rms_fixed_window_m"] = std::isfinite(fixed) ? nlohmann::json(fixed) : nlohmann::json();
+    f["events"] = nlohmann::json::array();
+    auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+    for (const sim::EventScore& e : sim::score_events(r.heave_m, reference, rate, events, remove_reference_mean))
+      f["events"].push_back({{"kind", e.event.kind},
+                             {"t_s", e.event.t_s},
+                             {"peak_error_m", number(e.peak_error_m)},
+                             {"rms_first_60s_m", number(e.rms_first_60s_m)},
+                             {"time_to_spec_s", number(e.time_to_spec_s)},
+                             {"reference_rms_m", number(e.reference_rms_m)}});
+  }
+  report["fixed_window_s"] = {window.begin_s, window.end_s};
   if (!yardstick.empty())
     for (std::size_t i = 0; i < runs.size(); ++i) {
       if (!scores[i].settled) continue;

@@ -9,6 +9,7 @@
 
 #include "limit/wiener.h"
 #include "sim/evaluation.h"
+#include "sim/events.h"
 
 namespace heavekit::cli {
 
@@ -30,11 +31,12 @@ struct EvaluationCli {
 };
 
 // Runs the filters over `accelerometer_m_s2` through the tables, scores each against
-// `reference_m`, writes the series file if asked, and returns {"filters": ..., "run": ...}.
+// `reference_m` (after its own settling, over the fixed window, and after each of `events`:
+// sim/events.h), writes the series file if asked, and returns {"filters": ..., "run": ...}.
 // A non-empty `yardstick_m` (sim/offline.h) is scored over each filter's window too.
 nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const std::vector<double>& accelerometer_m_s2,
                         const std::vector<double>& reference_m, double sample_rate_hz, bool remove_reference_mean,
-                        const std::vector<double>& yardstick_m = {});
+                        const std::vector<sim::Event>& events, const std::vector<double>& yardstick_m = {});
 
 // Adds report["causal_limit"] (limit/wiener.h for `options`, `sea` saying which sea) and
 // each filter's rms_over_causal_limit.

@@ -1,5 +1,6 @@
 #include "core/fft.h"
 
+#include <algorithm>
 #include <cmath>
 #include <unsupported/Eigen/FFT>
 
@@ -31,23 +32,39 @@ Spectrum kiss_inverse(const Spectrum& x) {
   return y;
 }
 
+// The smallest length ≥ n made of 2, 3 and 5 only: kissfft's fastest radices, and up to half
+// the memory of the next power of two.
+std::size_t smooth_length(std::size_t n) {
+  std::size_t best = 1;
+  while (best < n) best *= 2;
+  for (std::size_t p5 = 1; p5 < best; p5 *= 5)
+    for (std::size_t p35 = p5; p35 < best; p35 *= 3) {
+      std::size_t m = p35;
+      while (m < n) m *= 2;
+      best = std::min(best, m);
+    }
+  return best;
+}
+
 Spectrum bluestein(const Spectrum& x) {
-  const std::size_t n = x.size();
-  std::size_t m = 1;
-  while (m < 2 * n - 1) m *= 2;
+  const std::size_t n = x.size(), m = smooth_length(2 * n - 1);
   // The chirp w_k = e^{iπ k²/N}; k² is reduced mod 2N first, so the angle stays exact for long records.
   Spectrum chirp(n);
   for (std::size_t k = 0; k < n; ++k) {
     const auto k2 = static_cast<unsigned long long>(k) * k % (2ULL * n);
     chirp[k] = std::polar(1.0, M_PI * static_cast<double>(k2) / static_cast<double>(n));
   }
-  Spectrum a(m, 0.0), b(m, 0.0);
-  for (std::size_t k = 0; k < n; ++k) a[k] = x[k] * std::conj(chirp[k]);
-  b[0] = chirp[0];
-  for (std::size_t k = 1; k < n; ++k) b[k] = b[m - k] = chirp[k];
-  const Spectrum fa = kiss_forward(a), fb = kiss_forward(b);
-  Spectrum product(m);
-  for (std::size_t k = 0; k < m; ++k) product[k] = fa[k] * fb[k];
+  // Three buffers of length m at the most (a 24-hour 100 Hz record: m = 17.5 M, 280 MB each).
+  Spectrum work(m, 0.0);
+  work[0] = chirp[0];
+  for (std::size_t k = 1; k < n; ++k) work[k] = work[m - k] = chirp[k];
+  Spectrum chirp_spectrum = kiss_forward(work);
+  std::fill(work.begin(), work.end(), 0.0);
+  for (std::size_t k = 0; k < n; ++k) work[k] = x[k] * std::conj(chirp[k]);
+  Spectrum product = kiss_forward(work);
+  for (std::size_t k = 0; k < m; ++k) product[k] *= chirp_spectrum[k];
+  Spectrum().swap(chirp_spectrum);
+  Spectrum().swap(work);
   const Spectrum convolution = kiss_inverse(product);
   Spectrum y(n);
   for (std::size_t k = 0; k < n; ++k) y[k] = std::conj(chirp[k]) * convolution[k];

@@ -6,8 +6,8 @@
 // Eigen's kissfft is fast for lengths made of small primes but falls back to an O(n·p) DFT
 // for a large prime factor p: a 2-hour record of 719 765 = 5 × 143 953 samples took over ten
 // minutes. Such lengths go through Bluestein's chirp-z transform instead: with nk =
-// (n² + k² − (k − n)²)/2 the transform is a convolution, done by power-of-two FFTs of length
-// ≥ 2N − 1. (The runtime keeps its own fixed-size power-of-two FFT: runtime/fft.h.)
+// (n² + k² − (k − n)²)/2 the transform is a convolution, done by FFTs of the smallest length
+// ≥ 2N − 1 made of 2, 3 and 5. (The runtime keeps its own fixed-size power-of-two FFT: runtime/fft.h.)
 #include <complex>
 #include <vector>
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "core/fft.h"
+#include "sim/welch.h"
 
 namespace heavekit::sim {
 
@@ -18,35 +18,10 @@ std::size_t segments_of(std::size_t samples, std::size_t length) {
   return samples < length ? 0 : (samples - length) / (length / 2) + 1;
 }
 
-struct Welch {
-  std::vector<double> omega_rad_s, density;  // two-sided, README convention: white noise → σn²
-  double dof = 0.0;                          // equivalent degrees of freedom of each bin
-};
-
-Welch welch(const std::vector<double>& a, double rate) {
+WelchSpectrum welch_of(const std::vector<double>& a, double rate) {
   std::size_t n = kMinSegment;
   while (2 * n <= kMaxSegment && segments_of(a.size(), 2 * n) >= kSegments) n *= 2;
-  double mean = 0.0;
-  for (double x : a) mean += x / static_cast<double>(a.size());
-  std::vector<double> window(n), segment(n), power(n / 2 + 1, 0.0);
-  double window_power = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    window[k] = 0.5 - 0.5 * std::cos(2.0 * M_PI * double(k) / double(n));
-    window_power += window[k] * window[k];
-  }
-  int segments = 0;
-  for (std::size_t start = 0; start + n <= a.size(); start += n / 2, ++segments) {
-    for (std::size_t k = 0; k < n; ++k) segment[k] = (a[start + k] - mean) * window[k];
-    const fft::Spectrum spectrum = fft::forward(segment);
-    for (std::size_t k = 0; k <= n / 2; ++k) power[k] += std::norm(spectrum[k]);
-  }
-  Welch w;
-  for (std::size_t k = 0; k <= n / 2; ++k) {
-    w.omega_rad_s.push_back(2.0 * M_PI * rate * double(k) / double(n));
-    w.density.push_back(power[k] / (segments * window_power * rate));
-  }
-  w.dof = 2.0 * segments / (1.0 + 2.0 * 0.167 * 0.167);  // Hann at 50 % overlap (Welch 1967)
-  return w;
+  return welch(a, rate, n);
 }
 
 // The smallest step the record moves by, when every move is a whole number of it.
@@ -149,7 +124,7 @@ NoiseEstimate estimate_noise_unguarded(const std::vector<double>& a, double rate
                 std::to_string(kMinSegment) + " samples); σn² is only bounded";
     return e;
   }
-  const Welch w = welch(a, rate);
+  const WelchSpectrum w = welch_of(a, rate);
   // The heave peak: the spectrum over ω⁴, from 0.15 rad/s to a quarter of Nyquist.
   const double nyquist = M_PI * rate;
   double best = -1.0;
@@ -160,7 +135,7 @@ NoiseEstimate estimate_noise_unguarded(const std::vector<double>& a, double rate
   }
   const double top = 0.9 * nyquist, bottom = std::min(6.0 * std::max(e.heave_peak_rad_s, 0.15), top / 4.0);
   // Log-spaced bands, each of at least 8 bins; the median's bias for χ²_ν/ν is (1 − 2/(9ν))³.
-  const double median_bias = std::pow(1.0 - 2.0 / (9.0 * w.dof), 3);
+  const double median_bias = std::pow(1.0 - 2.0 / (9.0 * w.degrees_of_freedom()), 3);
   std::vector<Band> bands;
   const int count = 24;
   std::size_t k = 1;
@@ -177,7 +152,7 @@ NoiseEstimate estimate_noise_unguarded(const std::vector<double>& a, double rate
     e.line_bins += static_cast<int>(lines);
     if (4 * lines > static_cast<long>(bins.size()) || !(median > 0.0) || !std::isfinite(median)) continue;
     // The median of n correlated bins (Hann: about 1.5 bins apart are independent), efficiency 2/π.
-    const double rel_se = std::sqrt(2.0 / w.dof) * std::sqrt(1.5 * M_PI / 2.0 / static_cast<double>(bins.size()));
+    const double rel_se = std::sqrt(2.0 / w.degrees_of_freedom()) * std::sqrt(1.5 * M_PI / 2.0 / static_cast<double>(bins.size()));
     bands.push_back({0.5 * (w.omega_rad_s[k - bins.size()] + w.omega_rad_s[k - 1]), median, rel_se});
   }
   // An anti-alias or digital low-pass filter rolls the floor off below Nyquist: the top bands

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/fft.h"
+#include "sim/welch.h"
 
 namespace heavekit::sim {
 
@@ -20,11 +21,21 @@ std::vector<std::complex<double>> centred_spectrum(const std::vector<double>& a)
 
 double dominant_frequency(const std::vector<double>& a, double rate, double omega_min) {
   if (a.size() < 4) throw std::invalid_argument("dominant_frequency: record too short");
-  const std::vector<std::complex<double>> spectrum = centred_spectrum(a);
+  // A whole-record periodogram up to 2^20 samples (3 h at 100 Hz); beyond, Hann segments of
+  // that length averaged at 50 % overlap: the same resolution as 3 h gives, at O(n) cost.
+  constexpr std::size_t longest = std::size_t(1) << 20;
+  const std::size_t n = std::min(a.size(), longest);
+  std::vector<double> power(n / 2 + 1, 0.0);
+  if (n == a.size()) {
+    const fft::Spectrum spectrum = centred_spectrum(a);
+    for (std::size_t k = 0; k <= n / 2; ++k) power[k] = std::norm(spectrum[k]);
+  } else {
+    power = welch(a, rate, n).density;
+  }
   double best = 0.0, peak = 0.0;
-  for (std::size_t k = 1; k <= a.size() / 2; ++k) {
-    const double omega = 2.0 * M_PI * rate * static_cast<double>(k) / static_cast<double>(a.size());
-    const double heave = std::norm(spectrum[k]) / std::pow(omega, 4);
+  for (std::size_t k = 1; k <= n / 2; ++k) {
+    const double omega = 2.0 * M_PI * rate * static_cast<double>(k) / static_cast<double>(n);
+    const double heave = power[k] / std::pow(omega, 4);
     if (omega >= omega_min && heave > best) best = heave, peak = omega;
   }
   return peak;
@@ -55,28 +66,11 @@ RecordSpectrum welch_heave_spectrum(const std::vector<double>& heave, double rat
   std::size_t n = 256;
   while (8 * (2 * n) <= heave.size() && 2 * n <= (1u << 18)) n *= 2;
   if (heave.size() < 8 * 256) throw std::invalid_argument("spectrum: the record is too short (under 2048 samples)");
-  double mean = 0.0;
-  for (double x : heave) mean += x / static_cast<double>(heave.size());
-  std::vector<double> window(n), segment(n), power(n / 2 + 1, 0.0);
-  double window_power = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    window[k] = 0.5 - 0.5 * std::cos(2.0 * M_PI * double(k) / double(n));
-    window_power += window[k] * window[k];
-  }
-  int segments = 0;
-  for (std::size_t start = 0; start + n <= heave.size(); start += n / 2, ++segments) {
-    for (std::size_t k = 0; k < n; ++k) segment[k] = (heave[start + k] - mean) * window[k];
-    const fft::Spectrum spectrum = fft::forward(segment);
-    for (std::size_t k = 0; k <= n / 2; ++k) power[k] += std::norm(spectrum[k]);
-  }
+  const WelchSpectrum w = welch(heave, rate, n);
   RecordSpectrum r;
   const double d_omega = 2.0 * M_PI * rate / double(n);
-  for (std::size_t k = 0; k <= n / 2; ++k) {
-    // One-sided, in rad/s: Σ_k S_k Δω = variance.
-    const double one_sided = (k == 0 || k == n / 2 ? 1.0 : 2.0) * power[k] / (segments * window_power * rate) / (2.0 * M_PI);
-    r.omega_rad_s.push_back(double(k) * d_omega);
-    r.density_m2_s.push_back(one_sided);
-  }
+  r.omega_rad_s = w.omega_rad_s;
+  for (std::size_t k = 0; k < w.density.size(); ++k) r.density_m2_s.push_back(w.one_sided_rad_s(k));
   std::size_t peak = 1;
   for (std::size_t k = 1; k < r.density_m2_s.size(); ++k)
     if (r.density_m2_s[k] > r.density_m2_s[peak]) peak = k;

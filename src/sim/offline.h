@@ -13,7 +13,8 @@ namespace heavekit::sim {
 std::vector<double> zero_phase_heave(const std::vector<double>& acceleration_m_s2, double sample_rate_hz, double omega_lo_rad_s,
                                      double omega_hi_rad_s);
 
-// The peak of the heave spectrum |A(ω)|²/ω⁴ of a whole record above omega_min_rad_s.
+// The peak of the heave spectrum |A(ω)|²/ω⁴ of a record above omega_min_rad_s (its whole
+// periodogram up to 2^20 samples, averaged Hann segments of that length beyond).
 double dominant_frequency(const std::vector<double>& acceleration_m_s2, double sample_rate_hz, double omega_min_rad_s);
 
 // The one-sided heave spectrum of a record [m²·s/rad] by Welch's method (Hann windows of

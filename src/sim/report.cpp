@@ -85,6 +85,14 @@ nlohmann::json filters_report(const std::vector<FilterRun>& runs, const std::vec
   return j;
 }
 
+namespace {
+nlohmann::json bias_steps_json(const std::vector<BiasStep>& steps) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const BiasStep& b : steps) j.push_back({{"t_s", b.t_s}, {"delta_m_s2", b.delta_m_s2}});
+  return j;
+}
+}  // namespace
+
 nlohmann::json scenario_json(const Scenario& s) {
   nlohmann::json j{{"name", s.name},
                    {"description", s.description},
@@ -100,7 +108,8 @@ nlohmann::json scenario_json(const Scenario& s) {
                      {"bias_random_walk_m2_s5", s.imu.bias_random_walk_m2_s5},
                      {"sigma2_m2_s3", s.imu.sigma2_m2_s3},
                      {"scale_error", s.imu.scale_error},
-                     {"quantization_m_s2", s.imu.quantization_m_s2}}},
+                     {"quantization_m_s2", s.imu.quantization_m_s2},
+                     {"bias_steps", bias_steps_json(s.imu.bias_steps)}}},
                    {"duration_s", s.duration_s},
                    {"sample_rate_hz", s.sample_rate_hz},
                    {"seed", s.seed},
@@ -153,6 +162,21 @@ std::string report_text(const nlohmann::json& r) {
                   num(f["omega_p_estimated_rad_s"], "%.3f").c_str(), num(f["amplitude_estimated_m"], "%.3f").c_str(),
                   num(f["omega_c_mean_rad_s"], "%.4f").c_str(), tail.c_str());
     out << line;
+  }
+  if (r.contains("fixed_window_s")) {
+    out << "over the fixed window " << num(r["fixed_window_s"][0], "%.0f") << "-" << num(r["fixed_window_s"][1], "%.0f")
+        << " s, RMS [m]:";
+    for (const std::string& name : reported_names())
+      if (r.at("filters").contains(name)) out << " " << name << " " << num(r["filters"][name]["rms_fixed_window_m"], "%.4f");
+    out << "\nevents (peak error / RMS of the first 60 s [m] / time to spec [s] against 2x the RMS of the 300 s before the next):\n";
+    for (const std::string& name : reported_names()) {
+      if (!r.at("filters").contains(name) || !r["filters"][name].contains("events")) continue;
+      std::string row = "  " + name + ":";
+      for (const auto& e : r["filters"][name]["events"])
+        row += " " + e["kind"].get<std::string>() + "@" + num(e["t_s"], "%.0f") + " " + num(e["peak_error_m"], "%.3f") + "/" +
+               num(e["rms_first_60s_m"], "%.3f") + "/" + num(e["time_to_spec_s"], "%.0f") + ";";
+      out << row << "\n";
+    }
   }
   for (const std::string& name : reported_names()) {
     if (r.at("filters").contains(name) && r["filters"][name].contains("offline_yardstick_rms_m"))

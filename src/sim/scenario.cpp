@@ -113,7 +113,7 @@ std::string Scenario::validate() const {
 
 const std::vector<std::string>& scenario_names() {
   static const std::vector<std::string> names{"paper-table1", "long-swell",     "wind-sea",       "bimodal",      "sea-state-change",
-                                               "calm",         "constant-bias", "realistic-mems", "realistic-fog"};
+                                               "calm",         "constant-bias", "realistic-mems", "realistic-fog", "transients"};
   return names;
 }
 
@@ -166,6 +166,17 @@ Scenario scenario(const std::string& name) {
                     "vessel: JONSWAP Hs 4 m, Tp 10 s, γ 3.3, 1 h";
     s.sea = one(4.0, 10.0, 3.3);
     s.imu = fog_class();
+  } else if (name == "transients") {
+    s.description = "Power-on and bias steps: JONSWAP Hs 4 m, Tp 11 s, γ 3.3, no vessel, 40 min at 100 Hz; white noise "
+                    "0.01 m/s² per sample (σn² = 1e-6), turn-on bias -0.025 m/s², steps of +0.1 m/s² at 1300 s and "
+                    "-0.01 m/s² (1 mg) at 1900 s";
+    s.sea = one(4.0, 11.0, 3.3);
+    s.vessel = {};
+    s.imu = ImuModel{};
+    s.imu.bias_m_s2 = -0.025;
+    s.imu.sigma2_m2_s3 = 1e-4 / s.sample_rate_hz;
+    s.imu.bias_steps = {{1300.0, 0.1}, {1900.0, -0.01}};
+    s.duration_s = 2400.0;
   } else {
     std::string known;
     for (const auto& n : scenario_names()) known += (known.empty() ? "" : ", ") + n;
