@@ -42,7 +42,7 @@ heavekit_test(fault_test)
 # The generated header must compile alone under the strictest warnings.
 target_compile_options(table_header_test PRIVATE -Wall -Wextra -Wpedantic -Werror)
 if(HEAVEKIT_SANITIZE)
-  foreach(t sweep_test bad_input_test higher_order_test records_test)
+  foreach(t sweep_test bad_input_test higher_order_test records_test limit_test)
     target_compile_definitions(${t} PRIVATE HEAVEKIT_SANITIZED)
   endforeach()
 endif()

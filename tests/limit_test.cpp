@@ -116,6 +116,7 @@ limit::LimitOptions long_swell(double lo, double hi, double taper) {  // limit -
 }
 }  // namespace
 
+#ifndef HEAVEKIT_SANITIZED  // 2^21-2^23 grids and 16 000-tap FIRs: tens of seconds under ASan
 TEST_CASE("the default band follows the peak: the issue's long swell gets the figures of --band 0.1,3, checked") {
   const limit::Band band = limit::default_band(0.2513);
   CHECK(band.low_rad_s == Approx(0.35 * 0.2513));
@@ -132,7 +133,9 @@ TEST_CASE("the default band follows the peak: the issue's long swell gets the fi
   CHECK(by_default.delayed_fir.rel_diff < 0.05);
   CHECK(by_default.delayed_rms_m < 1.1 * by_default.noncausal_rms_m);  // was 8x it with the sharp band
 }
+#endif
 
+#ifndef HEAVEKIT_SANITIZED  // 2^21-2^23 grids and 16 000-tap FIRs: tens of seconds under ASan
 TEST_CASE("a sharp band edge near the peak fails the check; the taper mends it") {
   // The issue's case: the band 0.2-3 rad/s cuts at 0.8 ωp. Untapered, the cepstrum cannot
   // resolve the cut and the limit lands 10 % above a causal FIR: the check must say so.
@@ -149,6 +152,7 @@ TEST_CASE("a sharp band edge near the peak fails the check; the taper mends it")
   fine.fir_check = false;
   CHECK(rel_diff(limit::causal_limit(fine).causal_rms_m, tapered.causal_rms_m) < 2e-3);
 }
+#endif
 
 TEST_CASE("a FIR below the grid's rate cannot judge the limit, and says so") {
   limit::LimitOptions o = paper_sea(1e-2);
@@ -159,6 +163,7 @@ TEST_CASE("a FIR below the grid's rate cannot judge the limit, and says so") {
   CHECK_THAT(r.check_reason, Catch::Contains("coarser problem"));
 }
 
+#ifndef HEAVEKIT_SANITIZED  // 2^21-2^23 grids and 16 000-tap FIRs: tens of seconds under ASan
 TEST_CASE("from power-on: the Kalman yardstick settles on the fitted sea's causal limit, and never rises") {
   limit::FromStartOptions o;
   const double wp = sea::omega_p_from_period(11.0);
@@ -180,3 +185,4 @@ TEST_CASE("from power-on: the Kalman yardstick settles on the fitted sea's causa
   o.bias_prior_m_s2 = -1.0;
   CHECK_THAT(o.validate(), Catch::Contains("bias_prior_m_s2"));
 }
+#endif

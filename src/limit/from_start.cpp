@@ -4,7 +4,6 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/polynomial.h"
 #include "core/state_space.h"
@@ -22,6 +21,26 @@ std::string FromStartOptions::validate() const {
   else if (!(duration_s >= 10.0 && duration_s <= 7200.0)) m << "duration_s must be in [10, 7200], got " << duration_s;
   return m.str();
 }
+
+namespace {
+
+// exp(M) by scaling and squaring of an 18-term Taylor series: for ‖M/2^s‖₁ ≤ 1/2 the series'
+// remainder is below 1e-22, and the few squarings of a Van Loan block of a stable sea lose
+// little. (Eigen's MatrixFunctions costs a sanitized build some 40 s to compile.)
+Eigen::MatrixXd exponential(const Eigen::MatrixXd& M) {
+  const double norm = M.cwiseAbs().colwise().sum().maxCoeff();
+  const int squarings = norm > 0.5 ? static_cast<int>(std::ceil(std::log2(norm / 0.5))) : 0;
+  const Eigen::MatrixXd X = M / std::ldexp(1.0, squarings);
+  Eigen::MatrixXd term = Eigen::MatrixXd::Identity(M.rows(), M.cols()), sum = term;
+  for (int k = 1; k <= 18; ++k) {
+    term = term * X / static_cast<double>(k);
+    sum += term;
+  }
+  for (int i = 0; i < squarings; ++i) sum = sum * sum;
+  return sum;
+}
+
+}  // namespace
 
 FromStartResult error_from_start(const FromStartOptions& o) {
   if (const std::string m = o.validate(); !m.empty()) throw std::invalid_argument(m);
@@ -47,7 +66,7 @@ FromStartResult error_from_start(const FromStartOptions& o) {
   M.topLeftCorner(N, N) = -A * T;
   M.topRightCorner(N, N) = Q * T;
   M.bottomRightCorner(N, N) = A.transpose() * T;
-  const Eigen::MatrixXd E = M.exp();
+  const Eigen::MatrixXd E = exponential(M);
   const Eigen::MatrixXd Phi = E.bottomRightCorner(N, N).transpose();
   Eigen::MatrixXd Qd = Phi * E.topRightCorner(N, N);
   Qd = 0.5 * (Qd + Qd.transpose());

@@ -1,6 +1,5 @@
 #include "sim/noise_estimate.h"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -47,41 +46,43 @@ struct Fit {
   std::size_t first = 0;  // the lowest band fitted
 };
 
-// Weighted least squares of B = c + A ω^-m (A = 0 when m = 0), c, A ≥ 0; weights from the
-// model's own value, refined twice.
+// Weighted least squares of B = c + A ω^-m (A = 0 when m = 0), A ≥ 0; weights from the
+// model's own value, refined twice. Two parameters at most: the normal equations in closed form.
 Fit fit(const std::vector<Band>& all, std::size_t first, double m) {
   const std::vector<Band> bands(all.begin() + static_cast<long>(first), all.end());
-  const auto J = static_cast<Eigen::Index>(bands.size());
-  const int p = m > 0.0 ? 2 : 1;
-  Eigen::VectorXd scale(J);
-  for (Eigen::Index j = 0; j < J; ++j) scale(j) = bands[static_cast<std::size_t>(j)].value;
+  const std::size_t J = bands.size();
+  const bool tail = m > 0.0;
+  std::vector<double> scale(J), x(J);
+  for (std::size_t j = 0; j < J; ++j) scale[j] = bands[j].value, x[j] = tail ? std::pow(bands[j].omega, -m) : 0.0;
   Fit f;
   f.m = m;
   f.first = first;
   for (int pass = 0; pass < 3; ++pass) {
-    Eigen::MatrixXd X(J, p);
-    Eigen::VectorXd y(J), w(J);
-    for (Eigen::Index j = 0; j < J; ++j) {
-      const Band& b = bands[static_cast<std::size_t>(j)];
-      X(j, 0) = 1.0;
-      if (p == 2) X(j, 1) = std::pow(b.omega, -m);
-      y(j) = b.value;
-      w(j) = 1.0 / std::pow(b.rel_se * scale(j), 2);
+    double sw = 0.0, swx = 0.0, swxx = 0.0, swy = 0.0, swxy = 0.0;
+    std::vector<double> w(J);
+    for (std::size_t j = 0; j < J; ++j) {
+      w[j] = 1.0 / std::pow(bands[j].rel_se * scale[j], 2);
+      sw += w[j], swx += w[j] * x[j], swxx += w[j] * x[j] * x[j];
+      swy += w[j] * bands[j].value, swxy += w[j] * x[j] * bands[j].value;
     }
-    const Eigen::MatrixXd XtW = X.transpose() * w.asDiagonal();
-    const Eigen::MatrixXd normal = XtW * X;
-    Eigen::VectorXd beta = normal.ldlt().solve(XtW * y);
-    if (p == 2 && beta(1) < 0.0) return f;  // not this model: a spectrum rising with ω is no wave tail
-    const Eigen::VectorXd model = X * beta;
-    const double chi2 = (w.array() * (y - model).array().square()).sum();
-    const double dof = std::max<double>(1.0, static_cast<double>(J - p));
-    const Eigen::MatrixXd covariance = normal.inverse() * std::max(1.0, chi2 / dof);
-    f.c = beta(0);
-    f.a = p == 2 ? beta(1) : 0.0;
-    f.c_se = std::sqrt(covariance(0, 0));
+    double c = swy / sw, a = 0.0, c_variance = 1.0 / sw;
+    if (tail) {
+      const double det = sw * swxx - swx * swx;
+      c = (swxx * swy - swx * swxy) / det;
+      a = (sw * swxy - swx * swy) / det;
+      c_variance = swxx / det;
+      if (!(a >= 0.0)) return f;  // not this model: a spectrum rising with ω is no wave tail
+    }
+    double chi2 = 0.0;
+    for (std::size_t j = 0; j < J; ++j) chi2 += w[j] * std::pow(bands[j].value - (c + a * x[j]), 2);
+    const int p = tail ? 2 : 1;
+    const double dof = std::max(1.0, static_cast<double>(J) - p);
+    f.c = c;
+    f.a = a;
+    f.c_se = std::sqrt(c_variance * std::max(1.0, chi2 / dof));
     f.aic = chi2 + 2.0 * p;
     f.reduced_chi2 = chi2 / dof;
-    for (Eigen::Index j = 0; j < J; ++j) scale(j) = std::max(model(j), 1e-300);
+    for (std::size_t j = 0; j < J; ++j) scale[j] = std::max(c + a * x[j], 1e-300);
   }
   return f;
 }
