@@ -103,6 +103,8 @@ TEST_CASE("limit options are validated with the field and the value") {
   CHECK_THROWS_WITH(limit::bias_from_string("linear"), Catch::Contains("linear"));
 }
 
+
+#ifndef HEAVEKIT_SANITIZED  // 2^21-2^23 grids and 16 000-tap FIRs: tens of seconds under ASan
 namespace {
 limit::LimitOptions long_swell(double lo, double hi, double taper) {  // limit --hs 4 --omega-p 0.2513 --sigma2 1.73e-7
   limit::LimitOptions o;
@@ -116,7 +118,6 @@ limit::LimitOptions long_swell(double lo, double hi, double taper) {  // limit -
 }
 }  // namespace
 
-#ifndef HEAVEKIT_SANITIZED  // 2^21-2^23 grids and 16 000-tap FIRs: tens of seconds under ASan
 TEST_CASE("the default band follows the peak: the issue's long swell gets the figures of --band 0.1,3, checked") {
   const limit::Band band = limit::default_band(0.2513);
   CHECK(band.low_rad_s == Approx(0.35 * 0.2513));
