@@ -15,7 +15,10 @@ using namespace heavekit::runtime;
 const std::vector<double>& wave_input() {
   static const std::vector<double> input = [] {
     std::vector<double> v(1 << 16);
-    for (std::size_t k = 0; k < v.size(); ++k) v[k] = -1.2 * std::sin(0.63 * 0.01 * double(k));
+    // 65 periods in the 2^16 samples (0.623 rad/s): the input repeats without a jump, which
+    // the bias-step detector would rightly take for one.
+    const double omega = 2.0 * M_PI * 65.0 / (double(v.size()) * 0.01);
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = -1.2 * std::sin(omega * 0.01 * double(k));
     return v;
   }();
   return input;
@@ -116,4 +119,20 @@ void BM_AdaptiveHigherOrderStep(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(filter.step(9.80665 + input[k++ & 0xffff]));
 }
 BENCHMARK(BM_AdaptiveHigherOrderStep)->Iterations(3200000);
+}  // namespace
+
+namespace {
+// The adaptive pole-zero filter while a transient correction runs (its four basis filters
+// and the 10 Hz fit): a power-on every 300 s, so that one is always in progress.
+void BM_AdaptiveHeaveFilterCorrecting(benchmark::State& state) {
+  using namespace heavekit::runtime;
+  static AdaptiveHeaveFilter<double> filter(view_of<heavekit::tables::Table>(), AdaptiveOptions<double>{});
+  const auto& input = wave_input();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    if (k % 30000 == 0) filter.reset();
+    benchmark::DoNotOptimize(filter.step(9.80665 + input[k++ & 0xffff]));
+  }
+}
+BENCHMARK(BM_AdaptiveHeaveFilterCorrecting)->Iterations(3000000);
 }  // namespace

@@ -34,7 +34,7 @@ const Fault faults[] = {
     {"dropout, 60 s", 28800, 28860, runtime::heave_sample_rejected | runtime::heave_gap},
     {"sample-time jitter ±2 ms, 1 h", 32400, 36000, 0},
     {"calm sea jumps to Hs 8 m", 57600, 57610, 0},
-    {"bias jump +0.1 m/s²", 72000, 72060, runtime::heave_drift},
+    {"bias jump +0.1 m/s²", 72000, 72060, runtime::heave_bias_step},
 };
 
 sim::Scenario long_record() {
@@ -133,6 +133,21 @@ TEST_CASE("24 hours of faults: never NaN, never unbounded, each fault flagged, e
   // Bounded: the bias jump's transient is the largest excursion (docs/hardening.md).
   WARN("largest |heave estimate| after the first 30 min: " << biggest << " m; largest true heave " << largest << " m");
   CHECK(biggest < 5.0 * largest);
+
+  // A bias step is detected where there is one, within seconds, and nowhere else: not
+  // through the gaps, spikes, saturation and jitter, nor when the calm sea jumps to Hs 8 m
+  // within 10 s (transient_correction.h, bias_step_detector.h).
+  double first_step_flag = -1.0, false_step_flag = -1.0;
+  for (std::size_t k = 0; k < d.status.size(); ++k) {
+    if (!(d.status[k] & runtime::heave_bias_step)) continue;
+    const double t = double(k) / kRate;
+    if (t < 72000.0 && false_step_flag < 0.0) false_step_flag = t;
+    if (t >= 72000.0 && first_step_flag < 0.0) first_step_flag = t;
+  }
+  WARN("bias step flagged " << first_step_flag - 72000.0 << " s after the jump; first false flag at " << false_step_flag << " s");
+  CHECK(false_step_flag < 0.0);
+  CHECK(first_step_flag >= 72000.0);
+  CHECK(first_step_flag < 72003.0);
 
   for (std::size_t i = 0; i < std::size(faults); ++i) {
     const Fault& f = faults[i];

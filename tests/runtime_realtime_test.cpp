@@ -68,7 +68,9 @@ bool run_one(const char* name) {
       last_higher = higher_design.design;
       ch = next;
     }
-    const T u = T(-2.0 * 0.4 * std::sin(0.63 * k * 0.01));
+    // A bias step of 1 m/s² at 1525 s: the detector and the transient correction's
+    // episode run under the counter too (a power-on episode runs from the first sample).
+    const T u = T(-2.0 * 0.4 * std::sin(0.63 * k * 0.01)) + (k >= 152500 ? T(1) : T(0));
     estimator.add(u);
     // Every path of the sample screen and of coasting: a bad sample now and then, a 3 s
     // gap, a stuck sensor for 2.5 s, a spike.
@@ -86,9 +88,13 @@ bool run_one(const char* name) {
   }
   counting = false;
   finite = finite && std::isfinite(estimator.omega_p_rad_s()) && std::isfinite(estimator.amplitude_m());
-  const bool ok = allocations == 0 && finite && filter.finite() && worst < T(100);
-  std::printf("%s: %s (%ld heap allocations, output bounded by %g m)\n", name, ok ? "passed" : "FAILED", allocations,
-              double(worst));
+  // At least the step (the stuck sensor's first 200 samples, not yet known to be stuck,
+  // are a jump as well).
+  const bool detected = adaptive.bias_steps_detected() >= 1 && adaptive_higher.bias_steps_detected() >= 1;
+  const bool ok = allocations == 0 && finite && filter.finite() && worst < T(100) && detected;
+  std::printf("%s: %s (%ld heap allocations, output bounded by %g m, bias steps detected %zu and %zu)\n", name,
+              ok ? "passed" : "FAILED", allocations, double(worst), adaptive.bias_steps_detected(),
+              adaptive_higher.bias_steps_detected());
   return ok;
 }
 

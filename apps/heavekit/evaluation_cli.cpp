@@ -42,6 +42,8 @@ void EvaluationCli::add_to(CLI::App& app, const std::string& series_flag) {
   app.add_option("--settling-cycles", settling_cycles, "scoring starts this many 1/ωc after the filter's (re)start")
       ->check(finite_in(1, 100))
       ->capture_default_str();
+  app.add_flag("--no-transient-correction", no_transient_correction,
+               "run the filters without the runtime's power-on and bias-step corrections (for comparison)");
   app.add_flag("--json", json, "print the report as JSON");
   app.add_option(series_flag, series_path, "write the time series (reference, each filter's heave, estimates, status) as CSV");
   app.add_option("--series-rate", series_rate_hz, "rows per second in the time-series CSV [Hz]")
@@ -76,6 +78,7 @@ sim::RunOptions EvaluationCli::run_options() const {
   o.adaptive = !fixed;
   o.estimator_window = estimator_window;
   o.settling_cycles = settling_cycles;
+  o.transient_correction = !no_transient_correction;
   return o;
 }
 
@@ -150,6 +153,7 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
                    {"nominal_amplitude_m", options.nominal_amplitude_m},
                    {"estimator_window_samples", options.estimator_window},
                    {"settling_cycles", options.settling_cycles},
+                   {"transient_correction", options.transient_correction},
                    {"sample_rate_hz", rate},
                    {"samples", accelerometer.size()},
                    {"tables", tables.generated}};

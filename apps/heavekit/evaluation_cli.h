@@ -21,6 +21,7 @@ struct EvaluationCli {
   std::size_t estimator_window = 2048;
   double settling_cycles = 16.0;
   bool json = false;
+  bool no_transient_correction = false;
   std::string series_path;  // time series CSV, empty: none
   double series_rate_hz = 10.0;
 

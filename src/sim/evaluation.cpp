@@ -43,6 +43,7 @@ FilterRun run_one(const runtime::DesignTableView& table, const std::vector<doubl
   ao.sea.spectrum_time_constant_s *= double(N) / 2048.0;
   ao.sea.estimate_time_constant_s *= double(N) / 2048.0;
   ao.settling_cycles = o.settling_cycles;
+  ao.transients.enabled = ao.bias_steps.enabled = o.transient_correction;
   auto filter = std::make_unique<runtime::AdaptiveHeaveFilter<double, N>>(table, ao);
   FilterRun r;
   r.family = family;
@@ -62,6 +63,7 @@ FilterRun run_one(const runtime::DesignTableView& table, const std::vector<doubl
     r.omega_c_rad_s[k] = static_cast<float>(filter->design().omega_c_rad_s);
   }
   r.rejected_samples = filter->rejected_samples();
+  r.bias_steps_detected = filter->bias_steps_detected();
   return r;
 }
 

@@ -21,6 +21,7 @@ struct RunOptions {
   std::size_t estimator_window = 2048;  // samples at 4 Hz: 256, 512, 1024 or 2048
   double gravity_m_s2 = 9.80665;        // the runtime's nominal g
   double settling_cycles = 16.0;        // the filter counts as settling for this many 1/ωc
+  bool transient_correction = true;     // the runtime's power-on and bias-step corrections (false: as before them)
 
   std::string validate() const;  // empty when valid
 };
@@ -36,6 +37,7 @@ struct FilterRun {
   std::vector<unsigned> status;               // runtime::HeaveStatus bits per sample
   std::vector<float> omega_p_rad_s, amplitude_m, omega_c_rad_s;  // estimates and design per sample
   std::size_t rejected_samples = 0;
+  std::size_t bias_steps_detected = 0;
 };
 
 std::vector<FilterRun> run_filters(const runtime::DesignTableView& table, const std::vector<double>& accelerometer_m_s2,

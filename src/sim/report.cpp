@@ -18,7 +18,8 @@ nlohmann::json status_names(unsigned bits) {
       {runtime::heave_gap, "gap"},                    {runtime::heave_design_refused, "design_refused"},
       {runtime::heave_sensor_stuck, "sensor_stuck"},  {runtime::heave_spike, "spike"},
       {runtime::heave_saturated, "saturated"},        {runtime::heave_recovering, "recovering"},
-      {runtime::heave_drift, "drift"}};
+      {runtime::heave_drift, "drift"},                {runtime::heave_redesigning, "redesigning"},
+      {runtime::heave_bias_step, "bias_step"}};
   for (const auto& [bit, name] : names)
     if (bits & bit) j.push_back(name);
   return j;
@@ -79,6 +80,7 @@ nlohmann::json filters_report(const std::vector<FilterRun>& runs, const std::vec
         {"amplitude_estimated_m", number_or_null(s.amplitude_mean_m, ok)},
         {"omega_c_mean_rad_s", number_or_null(s.omega_c_mean_rad_s, ok)},
         {"rejected_samples", runs[i].rejected_samples},
+        {"bias_steps_detected", runs[i].bias_steps_detected},
         {"status_seen", status_names(s.status_seen)},
     };
   }

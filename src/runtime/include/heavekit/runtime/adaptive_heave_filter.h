@@ -15,10 +15,12 @@
 #include <cmath>
 #include <cstddef>
 
+#include "heavekit/runtime/bias_step_detector.h"
 #include "heavekit/runtime/design_table.h"
 #include "heavekit/runtime/discrete_filter.h"
 #include "heavekit/runtime/sample_screen.h"
 #include "heavekit/runtime/sea_state_estimator.h"
+#include "heavekit/runtime/transient_correction.h"
 
 namespace heavekit::runtime {
 
@@ -39,6 +41,7 @@ enum HeaveStatus : unsigned {
   heave_drift = 1u << 10,           // the estimate carries a slow excursion no sea has (below):
                                     // a bias step, or what a gap or a start left behind
   heave_redesigning = 1u << 11,     // a new design is warming up in the shadow filter (below)
+  heave_bias_step = 1u << 12,       // a bias step was detected and its correction is being refined
 };
 
 // How a new design takes over. retune maps the running filter's states (bumpless at ωp,
@@ -78,12 +81,20 @@ struct AdaptiveOptions {
   T warm_up_time_constants = T(5);  // shadow: warm-up length in slowest time constants of the new design
   T warm_up_max_s = T(600);
   T fade_s = T(4);                  // shadow: the output fades from the old filter to the new over this
+  // A sea that jumps (ωp by more than jump_fraction or Ap by twice that, from the design in
+  // use or the one warming up) gets a short warm-up, and abandons a warm-up for a design it has left.
+  T jump_fraction = T(0.1);
+  T jump_warm_up_time_constants = T(1.5);
   bool adapt = true;              // false: keep the design for the sea's defaults (a fixed filter);
                                   // the sea state is still estimated and reported
   // The higher order designs for the lowest significant spectral peak (PeakChoice): on a
   // bimodal sea its design for the faster system amplifies the slower (docs/limit.md).
   bool higher_order_lowest_peak = true;
   SeaStateOptions<T> sea;         // sample_rate_hz and sigma2 are taken from above
+  // Power-on and bias steps (transient_correction.h, bias_step_detector.h).
+  TransientOptions<T> transients;
+  BiasStepOptions<T> bias_steps;
+  T bias_step_firm_s = T(20);     // heave_bias_step stays at least this long after a detection
 };
 
 template <class T>
@@ -117,26 +128,39 @@ class AdaptiveHeaveFilter {
     recovery_left_ = T(0);
     samples_since_start_ = 0;
     refused_ = false;
+    bias_steps_detected_ = 0;
+    bias_step_left_ = T(0);
+    last_bias_step_m_s2_ = T(0);
+    bias_step_open_ = bias_step_episode_ = false;
+    corrector_.configure(o_.transients, o_.sample_rate_hz);
+    detector_.configure(o_.bias_steps, o_.sample_rate_hz, o_.sigma2);
     redesign(o_.sea.default_omega_p_rad_s, o_.sea.default_amplitude_m);
   }
 
   AdaptiveOutput<T> step(T a_z) noexcept {
     T u = a_z - o_.gravity_m_s2;
     unsigned status = 0;
+    if (samples_since_start_ == 0) start_power_on();
     const SampleVerdict verdict = screen_.check(a_z, u);
+    T u_filter;  // the filter's input: bias-corrected, or the coasting substitute
     if (verdict != SampleVerdict::ok) {
       if (verdict == SampleVerdict::stuck) status |= heave_sensor_stuck;
       if (verdict == SampleVerdict::spike) status |= heave_spike;
       if (verdict == SampleVerdict::saturated) status |= heave_saturated;
       ++rejected_;
       ++consecutive_;
-      u = coasting_input();
+      u_filter = coasting_input();
+      u = u_filter + corrector_.input_offset();
       status |= heave_sample_rejected;
       if (consecutive_ > o_.gap_limit_samples) status |= heave_gap;
+      detector_.restart_window();
     } else {
-      last_good_u_ = u;
+      last_good_u_ = u - corrector_.input_offset();
       if (consecutive_ >= o_.recovery_min_samples) recovery_left_ = o_.recovery_cycles / design_.omega_c_rad_s * o_.sample_rate_hz;
       consecutive_ = 0;
+      u_filter = u - corrector_.input_offset();
+      const BiasStepDetection<T> step = detector_.add(u);
+      if (step.detected) start_bias_step(step);
     }
     if (recovery_left_ > T(0)) {
       recovery_left_ -= T(1);
@@ -150,10 +174,24 @@ class AdaptiveHeaveFilter {
       if (moved(estimator_.omega_p_rad_s(), amplitude)) redesign(estimator_.omega_p_rad_s(), amplitude);
       estimator_settling_ = (estimator_.status() & sea_state_settling) != 0;
     }
-    HeaveOutput<T> out = filter_.step(coefficients_, u);
+    filter_.step(coefficients_, u_filter);
+    corrector_.after_step(coefficients_, filter_, designed_amplitude_ * designed_amplitude_ / T(2), designed_omega_p_);
+    HeaveOutput<T> out = filter_.output();
+    if (pending_ && !(shadow_left_ > T(0)) && !bias_step_correcting()) {  // a warm-up held back by a correction
+      pending_ = false;
+      if (moved(pending_omega_p_, pending_amplitude_)) redesign(pending_omega_p_, pending_amplitude_);
+    }
+    if (bias_step_left_ > T(0)) {
+      bias_step_left_ -= T(1);
+      status |= heave_bias_step;
+    } else if (bias_step_open_ && corrector_.active() && corrector_.correction_sd_m() > firm_limit_m()) {
+      status |= heave_bias_step;
+    } else {
+      bias_step_open_ = false;
+    }
     if (shadow_left_ > T(0)) {
       status |= heave_redesigning;
-      const HeaveOutput<T> next = shadow_.step(shadow_coefficients_, u);
+      const HeaveOutput<T> next = shadow_.step(shadow_coefficients_, u_filter);
       shadow_left_ -= T(1);
       if (shadow_left_ < fade_samples_) {  // fading over, linearly
         const T w = T(1) - shadow_left_ / fade_samples_;
@@ -165,7 +203,7 @@ class AdaptiveHeaveFilter {
       filter_.reset();
       shadow_left_ = T(0);
       drift_[0] = drift_[1] = {};
-      samples_since_start_ = 0;
+      samples_since_start_ = 0;  // the next sample starts a power-on correction
       out = {T(0), T(0)};
     }
     drift_[0].add(drift_alpha_ * (out.heave_m - drift_[0].value));
@@ -173,7 +211,7 @@ class AdaptiveHeaveFilter {
     if (std::fabs(drift_[1].value) > drift_limit_) status |= heave_drift;
     ++samples_since_start_;
     const unsigned sea = estimator_.status();
-    if ((sea & sea_state_settling) || T(samples_since_start_) < settling_samples_) status |= heave_settling;
+    if (settling(sea)) status |= heave_settling;
     if (sea & sea_state_calm) status |= heave_calm_sea;
     if (lookup_status_ & ~unsigned(spectral_unavailable | higher_order_unavailable)) status |= heave_out_of_table;
     if (refused_) status |= heave_design_refused;
@@ -181,6 +219,12 @@ class AdaptiveHeaveFilter {
   }
 
   std::size_t rejected_samples() const noexcept { return rejected_; }
+  std::size_t bias_steps_detected() const noexcept { return bias_steps_detected_; }
+  T last_bias_step_m_s2() const noexcept { return last_bias_step_m_s2_; }
+  // The bias the runtime has estimated and removes from the input (turn-on bias plus steps).
+  T bias_estimate_m_s2() const noexcept { return corrector_.bias_m_s2(); }
+  // 1σ of the transient correction now in the output (0 when none is running) [m].
+  T correction_sd_m() const noexcept { return corrector_.correction_sd_m(); }
   T omega_p_rad_s() const noexcept { return estimator_.omega_p_rad_s(); }
   T amplitude_m() const noexcept { return estimator_.amplitude_m(); }
   const FilterDesign<T>& design() const noexcept { return design_; }
@@ -218,6 +262,63 @@ class AdaptiveHeaveFilter {
     return filter_.input_lowpass() + (std::isfinite(a) ? a : T(0));
   }
 
+  // Power-on: heave, heave rate, the past's next moment and the turn-on bias all unknown;
+  // priors a few times the sea's defaults (the fit, not the prior, decides within a minute).
+  void start_power_on() noexcept {
+    const T a = o_.transients.power_on_prior_amplitudes * o_.sea.default_amplitude_m, w = o_.sea.default_omega_p_rad_s;
+    const T mean[TransientCorrector<T>::K] = {T(0), T(0), T(0), T(0)};
+    const T sd[TransientCorrector<T>::K] = {o_.transients.bias_prior_m_s2, a * w, a, a / w};
+    corrector_.start(mean, sd, slowest_time_constant_s(design_));
+    bias_step_episode_ = false;
+  }
+
+  // A detected step Δb, τ ago: undoing it is −Δb from now on plus the box of Δb over the
+  // last τ, whose moments about now are Δb τ, Δb τ²/2, Δb τ³/6 (transient_correction.h).
+  void start_bias_step(const BiasStepDetection<T>& d) noexcept {
+    ++bias_steps_detected_;
+    last_bias_step_m_s2_ = d.size_m_s2;
+    const T tau = d.samples_since_step / o_.sample_rate_hz, db = d.size_m_s2;
+    const T dt = T(1.5) / o_.bias_steps.block_rate_hz;  // 1σ of the step's time
+    const T sb = d.size_sd_m_s2;
+    const T mean[TransientCorrector<T>::K] = {db, db * tau, db * tau * tau / T(2), db * tau * tau * tau / T(6)};
+    const T sd[TransientCorrector<T>::K] = {sb, sb * tau + std::fabs(db) * dt, sb * tau * tau / T(2) + std::fabs(db) * tau * dt,
+                                            sb * tau * tau * tau / T(6) + std::fabs(db) * tau * tau * dt / T(2)};
+    if (shadow_left_ > T(0)) {  // the warm-up restarts after the correction, on the corrected filter
+      shadow_left_ = T(0);
+      pending_ = true;
+      pending_omega_p_ = shadow_omega_p_, pending_amplitude_ = shadow_amplitude_;
+    }
+    corrector_.start(mean, sd, slowest_time_constant_s(design_));
+    bias_step_left_ = o_.bias_step_firm_s * o_.sample_rate_hz;
+    bias_step_open_ = true;
+    bias_step_episode_ = true;
+  }
+
+  bool bias_step_correcting() const noexcept { return corrector_.active() && bias_step_episode_; }
+
+  // heave_settling. With the transient correction, on the runtime's own evidence: a sea
+  // state estimated (not the defaults) or a calm sea seen, the power-on fit firm (its 1σ in the output below a
+  // quarter of max(5 cm, 5 % Ap)) after at least two wave periods, and no start-up design
+  // still warming up. Without it, the fixed time of settling_cycles/ωc and the estimator's
+  // six spectra.
+  bool settling(unsigned sea) const noexcept {
+    if (!o_.transients.enabled) return (sea & sea_state_settling) || T(samples_since_start_) < settling_samples_;
+    if (estimator_.estimates() == 0 && !(sea & sea_state_calm)) return true;  // a calm sea is an answer too
+    if (!bias_step_episode_ && corrector_.active() &&
+        (corrector_.correction_sd_m() > firm_limit_m() || corrector_.elapsed_s() < T(4) * T(M_PI) / designed_omega_p_))
+      return true;
+    // A start-up design warming up (the higher order's): its take-over, on the first full
+    // spectrum, leaves 0.1 m for a minute on 16–20 s seas and on the bimodal one (measured).
+    return shadow_left_ > T(0) && estimator_settling_;
+  }
+
+  T firm_limit_m() const noexcept { return T(0.25) * std::fmax(T(0.05), T(0.05) * designed_amplitude_); }
+
+  bool jumped(T omega_p, T amplitude, T from_omega_p, T from_amplitude) const noexcept {
+    return std::fabs(omega_p - from_omega_p) > o_.jump_fraction * from_omega_p ||
+           std::fabs(amplitude - from_amplitude) > T(2) * o_.jump_fraction * from_amplitude;
+  }
+
   bool moved(T omega_p, T amplitude) const noexcept {
     return std::fabs(omega_p - designed_omega_p_) > o_.redesign_tolerance * designed_omega_p_ ||
            std::fabs(amplitude - designed_amplitude_) > o_.redesign_tolerance * designed_amplitude_;
@@ -232,9 +333,19 @@ class AdaptiveHeaveFilter {
                         (o_.redesign == Redesign::automatic && o_.family == FilterFamily::higher_order);
     // Not while settling: the design in use is then a start-up guess (the sea's defaults or a
     // first estimate), and waiting minutes on it costs more than a transient that settling covers.
-    const bool settled = samples_since_start_ > 0 && T(samples_since_start_) >= settling_samples_ && !estimator_settling_;
+    // With the power-on correction the start-up estimate is good within minutes: the sea
+    // estimate's own settling (six full spectra) is no reason to retune the higher order then.
+    const bool corrected_start = o_.transients.enabled && !bias_step_correcting() && corrector_.elapsed_s() > T(30);
+    const bool settled = samples_since_start_ > 0 && T(samples_since_start_) >= settling_samples_ &&
+                         (!estimator_settling_ || corrected_start);
     if (shadow && settled) {
-      if (shadow_left_ > T(0)) {  // one warm-up at a time: the latest request follows it
+      // One warm-up at a time, and none while a transient correction runs (it corrects the
+      // filter in use): the latest request follows.
+      // A sea that has jumped since the warm-up began (ωp by jump_fraction, Ap by twice
+      // that) abandons it, unless it is already fading over: the design warming up is wrong too.
+      const bool abandon = shadow_left_ > fade_samples_ && !bias_step_correcting() &&
+                           jumped(omega_p, amplitude, shadow_omega_p_, shadow_amplitude_);
+      if ((shadow_left_ > T(0) && !abandon) || bias_step_correcting()) {
         pending_ = true;
         pending_omega_p_ = omega_p, pending_amplitude_ = amplitude;
         return;
@@ -245,11 +356,17 @@ class AdaptiveHeaveFilter {
       shadow_coefficients_ = c;
       shadow_omega_p_ = omega_p, shadow_amplitude_ = amplitude, shadow_status_ = looked_up.status;
       fade_samples_ = std::fmax(T(1), o_.fade_s * o_.sample_rate_hz);
-      shadow_left_ = std::fmin(o_.warm_up_time_constants * slowest_time_constant_s(looked_up.design), o_.warm_up_max_s) *
+      // After a jump the design in use costs more than a new one's transient: a short warm-up.
+      const T constants = jumped(omega_p, amplitude, designed_omega_p_, designed_amplitude_) ? o_.jump_warm_up_time_constants
+                                                                                              : o_.warm_up_time_constants;
+      shadow_left_ = std::fmin(constants * slowest_time_constant_s(looked_up.design), o_.warm_up_max_s) *
                          o_.sample_rate_hz + fade_samples_;
       return;
     }
-    if (o_.bumpless) filter_.retune(design_, looked_up.design, c, omega_p);
+    if (o_.bumpless) {
+      filter_.retune(design_, looked_up.design, c, omega_p);
+      corrector_.retune(design_, looked_up.design, c, omega_p);
+    }
     adopt(looked_up.design, c, omega_p, amplitude, looked_up.status);
     settling_samples_ = o_.settling_cycles / design_.omega_c_rad_s * o_.sample_rate_hz;
   }
@@ -267,6 +384,7 @@ class AdaptiveHeaveFilter {
   // The warmed-up shadow becomes the filter (its settling is over: it has seen the input).
   void take_over() noexcept {
     filter_ = shadow_;
+    corrector_.finish();  // its basis followed the old filter: its fit so far stays, it ends here
     adopt(shadow_design_, shadow_coefficients_, shadow_omega_p_, shadow_amplitude_, shadow_status_);
     if (pending_) {
       pending_ = false;
@@ -308,6 +426,11 @@ class AdaptiveHeaveFilter {
   T drift_alpha_ = T(0), drift_limit_ = T(1e30);  // set with each design
   std::size_t rejected_ = 0, consecutive_ = 0, samples_since_start_ = 0;
   bool refused_ = false;
+  TransientCorrector<T> corrector_;
+  BiasStepDetector<T> detector_;
+  std::size_t bias_steps_detected_ = 0;
+  T bias_step_left_ = T(0), last_bias_step_m_s2_ = T(0);  // bias_step_left_: samples
+  bool bias_step_open_ = false, bias_step_episode_ = false;  // the episode running is a bias step's
 };
 
 }  // namespace heavekit::runtime

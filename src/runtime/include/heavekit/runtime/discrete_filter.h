@@ -293,6 +293,21 @@ class DiscreteHeaveFilter {
     f_prev_ = c.fo_gain * e_prev_ + c.fo_q * q;
   }
 
+  // this += k · other, state by state (the input memories too): superposition, for the
+  // transient correction (transient_correction.h) that runs copies of this filter on known
+  // inputs and subtracts their share.
+  void add_scaled(const DiscreteHeaveFilter& other, T k) noexcept {
+    l_.add(k * other.l_.value), b_.add(k * other.b_.value), q_.add(k * other.q_.value);
+    x_.add(k * other.x_.value), v_.add(k * other.v_.value);
+    for (int j = 0; j < max_pole_pairs - 2; ++j) {
+      ml_[j].add(k * other.ml_[j].value), mb_[j].add(k * other.mb_[j].value);
+      m_in_prev_[j] += k * other.m_in_prev_[j];
+    }
+    u_prev_ += k * other.u_prev_, e_prev_ += k * other.e_prev_, f_prev_ += k * other.f_prev_;
+  }
+
+  bool started() const noexcept { return started_; }
+
   HeaveOutput<T> output() const noexcept { return {x_.value, v_.value}; }
   // The low-pass part of the input, ωc²/D · u: the filter's running estimate of bias plus
   // residual gravity. Feeding it back as the input makes the filter coast.

@@ -54,6 +54,9 @@ struct SeaStateOptions {
   T peak_smoothing = T(0.06);  // relative half-width of the spectral smoothing window
   T calm_amplitude_m = T(0.05);
   int settling_spectra = 6;
+  // A changed sea (sea_changed below) averages its new spectra with weight change_alpha,
+  // and its estimates are published unsmoothed.
+  T change_ratio = T(1.6), change_frequency_shift = T(0.15), change_alpha = T(0.5);
   T default_omega_p_rad_s = T(0.63);
   T default_amplitude_m = T(1);
   AmplitudeMethod amplitude_method = AmplitudeMethod::band_moment;
@@ -88,6 +91,7 @@ class SeaStateEstimator {
     tracked_ = T(0);
     status_ = sea_state_settling;
     have_good_ = false;
+    estimates_ = 0;
   }
 
   // One raw sample (gravity removed). Returns true when a new estimate was published.
@@ -104,9 +108,16 @@ class SeaStateEstimator {
     phase_ = 0;
     buffer_[count_ % N] = y;
     ++count_;
-    if (count_ < N || ++since_update_ < o_.update_every) return false;
+    if (count_ < N) {
+      // A first sea state long before the full window: the window so far, from N/8 and at
+      // every doubling (64, 128, 256 s at 4 Hz), Hann-windowed over its own length.
+      if (count_ < N / 8 || (count_ & (count_ - 1)) != 0) return false;
+      update(count_);
+      return true;
+    }
+    if (++since_update_ < o_.update_every) return false;
     since_update_ = 0;
-    update();
+    update(N);
     return true;
   }
 
@@ -114,6 +125,8 @@ class SeaStateEstimator {
   T amplitude_m() const noexcept { return amplitude_; }
   unsigned status() const noexcept { return status_; }
   T bin_width_rad_s() const noexcept { return T(2) * T(M_PI) / (T(N) * dt_); }
+  // Estimates published since reset, provisional ones included (0: the defaults are in use).
+  std::size_t estimates() const noexcept { return estimates_; }
 
  private:
   struct Biquad {
@@ -165,17 +178,34 @@ class SeaStateEstimator {
     return m0;
   }
 
-  void update() noexcept {
+  // length < N: a provisional spectrum of the first `length` samples (mean removed, zero
+  // padded), which the first full window replaces; it publishes a settling estimate.
+  void update(std::size_t length) noexcept {
     // Hann-windowed periodogram → one-sided acceleration PSD per rad/s, averaged.
-    for (std::size_t i = 0; i < N; ++i) windowed_[i] = window_[i] * buffer_[(count_ + i) % N];
+    T power_sum = window_power_;
+    if (length < N) {
+      T mean = T(0);
+      for (std::size_t i = 0; i < length; ++i) mean += buffer_[i] / T(length);
+      power_sum = T(0);
+      for (std::size_t i = 0; i < N; ++i) {
+        const T w = i < length ? T(0.5) - T(0.5) * std::cos(T(2) * T(M_PI) * T(i) / T(length)) : T(0);
+        windowed_[i] = i < length ? w * (buffer_[i] - mean) : T(0);
+        power_sum += w * w;
+      }
+    } else {
+      for (std::size_t i = 0; i < N; ++i) windowed_[i] = window_[i] * buffer_[(count_ + i) % N];
+      if (spectra_ == 0) tracked_ = T(0);  // the provisional peaks do not hold the first full spectrum
+    }
     real_fft_power(windowed_, fft_, cos_, sin_, power_);
-    const T alpha = spectra_ == 0 ? T(1) : std::fmin(T(1), T(o_.update_every) * dt_ / o_.spectrum_time_constant_s);
-    const T scale = dt_ / (T(M_PI) * window_power_);
+    T alpha = spectra_ == 0 ? T(1) : std::fmin(T(1), T(o_.update_every) * dt_ / o_.spectrum_time_constant_s);
+    const T scale = dt_ / (T(M_PI) * power_sum);
+    changed_ = spectra_ > 0 && length == N && sea_changed(scale);
+    if (changed_) alpha = std::fmax(alpha, o_.change_alpha);
     for (std::size_t k = 0; k < N / 2; ++k) {
       const T p = scale * power_[k];
       spectrum_[k] += alpha * (p - spectrum_[k]);
     }
-    ++spectra_;
+    if (length == N) ++spectra_;
     compute_heave_psd();
 
     // The highest maximum of the heave spectrum within the search band.
@@ -225,17 +255,44 @@ class SeaStateEstimator {
     }
     if (!(amplitude >= o_.calm_amplitude_m) || !std::isfinite(peak)) return hold_calm();
 
+    ++estimates_;
     if (spectra_ < o_.settling_spectra) {
       status_ = sea_state_settling;
+      if (length < N && estimates_ > 1) {
+        // A provisional window's m0 varies by a third with the wave groups: each doubling
+        // is averaged with the one before (m0 as a variance), not followed.
+        omega_p_ += T(0.5) * (peak - omega_p_);
+        amplitude_ = std::sqrt(T(0.5) * (amplitude_ * amplitude_ + amplitude * amplitude));
+        return;
+      }
       omega_p_ = peak;  // follow the raw estimate until settled, then smooth
       amplitude_ = amplitude;
       return;
     }
-    const T beta = have_good_ ? std::fmin(T(1), T(o_.update_every) * dt_ / o_.estimate_time_constant_s) : T(1);
+    const T beta = have_good_ && !changed_ ? std::fmin(T(1), T(o_.update_every) * dt_ / o_.estimate_time_constant_s) : T(1);
     omega_p_ += beta * (peak - omega_p_);
     amplitude_ += beta * (amplitude - amplitude_);
     have_good_ = true;
     status_ = sea_state_ok;
+  }
+
+  // Has the sea changed? The newest periodogram's heave variance m0 and mean frequency
+  // m1/m0 over the search band against the average's: a ratio beyond change_ratio in m0,
+  // or a shift beyond change_frequency_shift in m1/m0 (a single periodogram's m0 over the
+  // band is good to about ±15 %: well inside those).
+  bool sea_changed(T scale) const noexcept {
+    const T dw = bin_width_rad_s();
+    T m0_new = T(0), m1_new = T(0), m0_avg = T(0), m1_avg = T(0);
+    for (std::size_t k = 1; k < N / 2; ++k) {
+      const T w = T(k) * dw;
+      if (w < o_.omega_min_rad_s || w > o_.omega_max_rad_s) continue;
+      const T w4 = w * w * w * w, noise = o_.sigma2 / T(M_PI);
+      const T now = std::fmax(scale * power_[k] - noise, T(0)) / w4, avg = std::fmax(spectrum_[k] - noise, T(0)) / w4;
+      m0_new += now, m1_new += now * w, m0_avg += avg, m1_avg += avg * w;
+    }
+    if (!(m0_new > T(0)) || !(m0_avg > T(0))) return false;
+    const T ratio = m0_new / m0_avg, shift = (m1_new / m0_new) / (m1_avg / m0_avg);
+    return ratio > o_.change_ratio || ratio < T(1) / o_.change_ratio || std::fabs(shift - T(1)) > o_.change_frequency_shift;
   }
 
   // The peak between bins: a parabola through log S at bins k − 1, k, k + 1.
@@ -278,7 +335,8 @@ class SeaStateEstimator {
   std::array<T, N / 2> spectrum_{};
   T omega_p_ = T(0), amplitude_ = T(0), tracked_ = T(0);
   unsigned status_ = sea_state_settling;
-  bool have_good_ = false;
+  bool have_good_ = false, changed_ = false;
+  std::size_t estimates_ = 0;
 };
 
 }  // namespace heavekit::runtime

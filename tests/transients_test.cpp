@@ -1,0 +1,130 @@
+// Power-on and bias steps (issue 16): the transient correction's algebra, the bias-step
+// detector on a simulated sea, and the corrected filters against the uncorrected ones on
+// the `transients` scenario (docs/transients.md).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include "codegen/higher_order_writer.h"
+#include "heavekit/runtime/adaptive_heave_filter.h"
+#include "heavekit/runtime/bias_step_detector.h"
+#include "heavekit/runtime/transient_correction.h"
+#include "sim/evaluation.h"
+#include "sim/scenario.h"
+
+using namespace heavekit;
+
+namespace {
+
+template <class T>
+runtime::FilterCoefficients<T> pole_zero_coefficients() {
+  runtime::FilterDesign<T> d;
+  d.family = runtime::FilterFamily::pole_zero;
+  d.omega_c_rad_s = T(0.08), d.gain = T(1.3), d.zero_rad_s = T(-0.05), d.pole_rad_s = T(-0.12);
+  return runtime::make_coefficients(d, T(0.01), T(0.6));
+}
+
+double rms(const std::vector<double>& est, const std::vector<double>& ref, double from_s, double to_s, double rate) {
+  double sum = 0.0;
+  const auto a = std::size_t(from_s * rate), b = std::size_t(to_s * rate);
+  for (std::size_t k = a; k < b; ++k) sum += (est[k] - ref[k]) * (est[k] - ref[k]);
+  return std::sqrt(sum / double(b - a));
+}
+
+double peak(const std::vector<double>& est, const std::vector<double>& ref, double from_s, double to_s, double rate) {
+  double m = 0.0;
+  for (auto k = std::size_t(from_s * rate); k < std::size_t(to_s * rate); ++k) m = std::max(m, std::fabs(est[k] - ref[k]));
+  return m;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("transient correction: a fold is exact superposition, so a known bias leaves no transient at all",
+                   "", double, float) {
+  using T = TestType;
+  const auto c = pole_zero_coefficients<T>();
+  REQUIRE(c.valid);
+  runtime::TransientCorrector<T> corrector;
+  corrector.configure(runtime::TransientOptions<T>{}, T(100));
+  // A prior this tight is the fit: θ̂ stays the known bias, the rest zero.
+  const T bias = T(0.05), mean[4] = {bias, T(0), T(0), T(0)}, sd[4] = {T(1e-9), T(1e-9), T(1e-9), T(1e-9)};
+  corrector.start(mean, sd, T(30));
+  runtime::DiscreteHeaveFilter<T> corrected, reference;
+  double worst = 0.0, largest = 0.0;
+  for (int k = 0; k < 60000; ++k) {
+    const T wave = T(0.8) * std::sin(T(0.6) * T(k) * T(0.01));
+    corrected.step(c, wave + bias - corrector.input_offset());
+    corrector.after_step(c, corrected, T(0.5), T(0.6));
+    const T expected = reference.step(c, wave).heave_m;
+    worst = std::max(worst, double(std::fabs(corrected.output().heave_m - expected)));
+    largest = std::max(largest, double(std::fabs(expected)));
+  }
+  INFO("largest difference " << worst << " m, largest heave " << largest << " m");
+  CHECK(worst < (sizeof(T) == 8 ? 1e-9 : 2e-3));
+  CHECK(corrector.bias_m_s2() == Approx(double(bias)));
+  // Uncorrected, the same bias leaves the filter's step response: metres.
+  runtime::DiscreteHeaveFilter<T> biased;
+  double step_response = 0.0;
+  for (int k = 0; k < 60000; ++k) step_response = std::max(step_response, double(std::fabs(biased.step(c, bias).heave_m)));
+  CHECK(step_response > 1.0);
+}
+
+TEST_CASE("bias-step detector: on the transients sea it finds the 0.1 m/s² step within 1.5 s, its size within 10 %, its time within 0.1 s, and nothing else") {
+  const sim::Scenario s = sim::scenario("transients");
+  const sim::Trial trial = sim::run_trial(s);
+  runtime::BiasStepDetector<double> detector;
+  detector.configure(runtime::BiasStepOptions<double>{}, s.sample_rate_hz, s.imu.sigma2_m2_s3);
+  int detections = 0;
+  for (std::size_t k = 0; k < trial.accelerometer_m_s2.size(); ++k) {
+    const auto d = detector.add(trial.accelerometer_m_s2[k] - 9.80665);
+    if (!d.detected) continue;
+    ++detections;
+    const double t = double(k) / s.sample_rate_hz, t0 = t - d.samples_since_step / s.sample_rate_hz;
+    INFO("detected at " << t << " s: " << d.size_m_s2 << " m/s² at " << t0 << " s");
+    CHECK(t0 == Approx(1300.0).margin(0.1));
+    CHECK(t - 1300.0 < 1.5);
+    CHECK(d.size_m_s2 == Approx(0.1).epsilon(0.1));
+  }
+  // The 1 mg step at 1900 s is below what a second of acceleration shows under a 4 m sea
+  // (the wave's share of J is about 0.013 m/s² RMS here): not detected, and not claimed.
+  CHECK(detections == 1);
+}
+
+#ifndef HEAVEKIT_SANITIZED
+TEST_CASE("transients scenario: pole-zero and the higher order in spec within minutes of power-on, the 0.1 m/s² step below 0.5 m, and nothing lost once settled") {
+  const codegen::LoadedDesignTables tables = codegen::load_design_tables(
+      std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
+  const sim::Scenario s = sim::scenario("transients");
+  const sim::Trial trial = sim::run_trial(s);
+  const auto& truth = trial.truth.heave_m;
+  sim::RunOptions o;
+  o.families = {Family::pole_zero};
+  o.higher_order = true;
+  o.sigma2_m2_s3 = s.imu.sigma2_m2_s3;
+  const auto corrected = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+  o.transient_correction = false;
+  const auto uncorrected = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+  REQUIRE(corrected.size() == 2);
+  const double rate = s.sample_rate_hz;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto& now = corrected[i].heave_m;
+    const auto& before = uncorrected[i].heave_m;
+    INFO(corrected[i].name());
+    const double first = rms(now, truth, 0, 300, rate), first_before = rms(before, truth, 0, 300, rate);
+    const double step = peak(now, truth, 1300, 1360, rate), step_before = peak(before, truth, 1300, 1360, rate);
+    const double after_step = rms(now, truth, 1360, 1420, rate);
+    const double settled = rms(now, truth, 1000, 1300, rate), settled_before = rms(before, truth, 1000, 1300, rate);
+    WARN(corrected[i].name() << ": first 300 s " << first << " m (uncorrected " << first_before << "), +0.1 step peak " << step
+                             << " m (" << step_before << "), the minute after " << after_step << " m, settled " << settled
+                             << " m (" << settled_before << ")");
+    CHECK(first < 0.25);
+    CHECK(first < 0.3 * first_before);
+    CHECK(step < 0.5);
+    CHECK(step < 0.05 * step_before);
+    CHECK(after_step < 0.15);
+    CHECK(settled < 1.03 * settled_before);
+    CHECK(corrected[i].bias_steps_detected == 1);
+    CHECK(uncorrected[i].bias_steps_detected == 0);
+  }
+}
+#endif
