@@ -24,19 +24,6 @@ runtime::FilterCoefficients<T> pole_zero_coefficients() {
   return runtime::make_coefficients(d, T(0.01), T(0.6));
 }
 
-double rms(const std::vector<double>& est, const std::vector<double>& ref, double from_s, double to_s, double rate) {
-  double sum = 0.0;
-  const auto a = std::size_t(from_s * rate), b = std::size_t(to_s * rate);
-  for (std::size_t k = a; k < b; ++k) sum += (est[k] - ref[k]) * (est[k] - ref[k]);
-  return std::sqrt(sum / double(b - a));
-}
-
-double peak(const std::vector<double>& est, const std::vector<double>& ref, double from_s, double to_s, double rate) {
-  double m = 0.0;
-  for (auto k = std::size_t(from_s * rate); k < std::size_t(to_s * rate); ++k) m = std::max(m, std::fabs(est[k] - ref[k]));
-  return m;
-}
-
 }  // namespace
 
 TEMPLATE_TEST_CASE("transient correction: a fold is exact superposition, so a known bias leaves no transient at all",
@@ -90,7 +77,23 @@ TEST_CASE("bias-step detector: on the transients sea it finds the 0.1 m/s² step
   CHECK(detections == 1);
 }
 
-#ifndef HEAVEKIT_SANITIZED
+#ifndef HEAVEKIT_SANITIZED  // minutes under the sanitizers; CI's Release run covers it
+namespace {
+double rms(const std::vector<double>& est, const std::vector<double>& ref, double from_s, double to_s, double rate) {
+  double sum = 0.0;
+  const auto a = std::size_t(from_s * rate), b = std::size_t(to_s * rate);
+  for (std::size_t k = a; k < b; ++k) sum += (est[k] - ref[k]) * (est[k] - ref[k]);
+  return std::sqrt(sum / double(b - a));
+}
+
+double peak(const std::vector<double>& est, const std::vector<double>& ref, double from_s, double to_s, double rate) {
+  double m = 0.0;
+  for (auto k = std::size_t(from_s * rate); k < std::size_t(to_s * rate); ++k) m = std::max(m, std::fabs(est[k] - ref[k]));
+  return m;
+}
+
+}  // namespace
+
 TEST_CASE("transients scenario: pole-zero and the higher order in spec within minutes of power-on, the 0.1 m/s² step below 0.5 m, and nothing lost once settled") {
   const codegen::LoadedDesignTables tables = codegen::load_design_tables(
       std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
