@@ -339,8 +339,8 @@ class AdaptiveHeaveFilter {
     const bool settled = samples_since_start_ > 0 && T(samples_since_start_) >= settling_samples_ &&
                          (!estimator_settling_ || corrected_start);
     if (shadow && settled) {
-      // One warm-up at a time, and none while a transient correction runs (it corrects the
-      // filter in use): the latest request follows.
+      // One warm-up at a time, and none while a bias step's correction runs (it corrects the
+      // filter in use; a power-on fit ends at a take-over instead): the latest request follows.
       // A sea that has jumped since the warm-up began (ωp by jump_fraction, Ap by twice
       // that) abandons it, unless it is already fading over: the design warming up is wrong too.
       const bool abandon = shadow_left_ > fade_samples_ && !bias_step_correcting() &&
