@@ -155,10 +155,10 @@ class AdaptiveHeaveFilter {
       if (consecutive_ > o_.gap_limit_samples) status |= heave_gap;
       detector_.restart_window();
     } else {
-      last_good_u_ = u - corrector_.input_offset();
+      u_filter = u - corrector_.input_offset();
+      last_good_u_ = u_filter;
       if (consecutive_ >= o_.recovery_min_samples) recovery_left_ = o_.recovery_cycles / design_.omega_c_rad_s * o_.sample_rate_hz;
       consecutive_ = 0;
-      u_filter = u - corrector_.input_offset();
       const BiasStepDetection<T> step = detector_.add(u);
       if (step.detected) start_bias_step(step);
     }
