@@ -136,3 +136,25 @@ void BM_AdaptiveHeaveFilterCorrecting(benchmark::State& state) {
 }
 BENCHMARK(BM_AdaptiveHeaveFilterCorrecting)->Iterations(3000000);
 }  // namespace
+
+#include "heavekit/runtime/delayed_heave.h"
+
+namespace {
+// The adaptive pole-zero filter with a delayed output at D = 30 s beside it, amortized over
+// the smoother's re-designs (one per sea-state estimate); subtract BM_AdaptiveHeaveFilterStep
+// for the delayed output's own cost. T: float and double.
+template <class T>
+void BM_AdaptiveWithDelayed(benchmark::State& state) {
+  using namespace heavekit::runtime;
+  static AdaptiveHeaveFilter<T> filter(view_of<heavekit::tables::Table>(), AdaptiveOptions<T>{});
+  static DelayedHeave<T, 384, 128> delayed;
+  const auto& input = wave_input();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const AdaptiveOutput<T> now = filter.step(T(9.80665 + input[k++ & 0xffff]));
+    benchmark::DoNotOptimize(delayed.step(filter, now));
+  }
+}
+BENCHMARK_TEMPLATE(BM_AdaptiveWithDelayed, double)->Iterations(3200000);
+BENCHMARK_TEMPLATE(BM_AdaptiveWithDelayed, float)->Iterations(3200000);
+}  // namespace

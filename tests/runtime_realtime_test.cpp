@@ -3,7 +3,7 @@
 // tables, replaces the global allocation functions with counting ones, and requires zero
 // heap allocations in coefficient computation, table interpolation, the sea-state
 // estimator (FFTs included), the adaptive filter (with rejected, stuck and spiking samples,
-// gaps and coasting) and every per-sample step (Drake's LimitMalloc idea). No test
+// gaps and coasting), its delayed output (its re-designs included) and every per-sample step (Drake's LimitMalloc idea). No test
 // framework: frameworks allocate.
 #include <cmath>
 #include <cstdio>
@@ -14,6 +14,7 @@
 #include "../tables/heave_tables.hpp"
 #include "heavekit/runtime/design_table.h"
 #include "heavekit/runtime/adaptive_heave_filter.h"
+#include "heavekit/runtime/delayed_heave.h"
 #include "heavekit/runtime/sea_state_estimator.h"
 
 namespace {
@@ -49,6 +50,11 @@ bool run_one(const char* name) {
   higher_options.family = runtime::FilterFamily::higher_order;
   static runtime::AdaptiveHeaveFilter<T> adaptive_higher(view, higher_options);
   adaptive_higher = runtime::AdaptiveHeaveFilter<T>(view, higher_options);
+  runtime::DelayedOptions<T> delayed_options;
+  delayed_options.delay_s = T(30);
+  static runtime::DelayedHeave<T, 384, 128> delayed(delayed_options);  // D = 30 s: 128 slots at 4 Hz
+  delayed = runtime::DelayedHeave<T, 384, 128>(delayed_options);
+  std::size_t delayed_valid = 0;
   runtime::FilterCoefficients<T> ch = runtime::make_coefficients(runtime::FilterDesign<T>{}, T(0.01), T(0.63));
   runtime::DiscreteHeaveFilter<T> filter_higher;
   runtime::FilterCoefficients<T> c = runtime::make_coefficients(runtime::FilterDesign<T>{}, T(0.01), T(0.63));
@@ -79,6 +85,9 @@ bool run_one(const char* name) {
     if (k == 120000) a_z += T(20);
     const auto adapted = adaptive.step(a_z);
     finite = finite && std::isfinite(adapted.heave_m);
+    const auto late = delayed.step(adaptive, adapted);
+    finite = finite && std::isfinite(late.heave_m);
+    delayed_valid += !(late.status & runtime::heave_settling);
     const auto adapted_higher = adaptive_higher.step(a_z);
     finite = finite && std::isfinite(adapted_higher.heave_m) && !(adapted_higher.status & runtime::heave_design_refused);
     finite = finite && std::isfinite(filter_higher.step(ch, u).heave_m);
@@ -91,10 +100,12 @@ bool run_one(const char* name) {
   // At least the step (the stuck sensor's first 200 samples, not yet known to be stuck,
   // are a jump as well).
   const bool detected = adaptive.bias_steps_detected() >= 1 && adaptive_higher.bias_steps_detected() >= 1;
-  const bool ok = allocations == 0 && finite && filter.finite() && worst < T(100) && detected;
-  std::printf("%s: %s (%ld heap allocations, output bounded by %g m, bias steps detected %zu and %zu)\n", name,
-              ok ? "passed" : "FAILED", allocations, double(worst), adaptive.bias_steps_detected(),
-              adaptive_higher.bias_steps_detected());
+  // The delayed output designed and running for most of the record (it settles in minutes).
+  const bool delayed_ran = delayed.taps() > 0 && delayed_valid > 150000;
+  const bool ok = allocations == 0 && finite && filter.finite() && worst < T(100) && detected && delayed_ran;
+  std::printf("%s: %s (%ld heap allocations, output bounded by %g m, bias steps detected %zu and %zu, delayed output "
+              "valid for %zu samples with %zu taps)\n", name, ok ? "passed" : "FAILED", allocations, double(worst),
+              adaptive.bias_steps_detected(), adaptive_higher.bias_steps_detected(), delayed_valid, delayed.taps());
   return ok;
 }
 

@@ -1,6 +1,8 @@
 // `simulate` and `replay` as a user runs them: report shape, the shipped scenarios, the
 // model-test record, and every bad input named with exit 2 and outputs left untouched.
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -79,6 +81,8 @@ TEST_CASE("simulate: each bad input names the option, exits 2, and leaves an exi
       "--estimator-window 300",      "--settling-cycles 0",
       "--tables /nonexistent.json",  "--fixed --adaptive",
       "--swell-tp abc",              "--seed -3",
+      "--delay 0.5",                 "--delay 30,x",
+      "--delay 601",                 "--delay ''",
   };
   for (const char* args : bad) {
     INFO(args);
@@ -171,6 +175,53 @@ TEST_CASE("replay: bad records name the row and column, exit 2") {
   CHECK(fixed.exit_code == 2);
   CHECK_THAT(fixed.err, Catch::Contains("--omega-p"));
   std::remove(path.c_str());
+}
+
+TEST_CASE("simulate --delay: each filter's delayed heave in the JSON against its delayed limit, and aligned in the series") {
+  const std::string csv = source + "/build_simulate_delayed.csv";
+  const auto r = run_cli("simulate --scenario constant-bias --duration 900 --filters pole-zero --delay 30,5 --json --csv " + csv +
+                             " --series-rate 10", source);
+  REQUIRE(r.exit_code == 0);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const nlohmann::json& delayed = j["filters"]["pole_zero"]["delayed"];
+  REQUIRE(delayed.size() == 2);
+  CHECK(delayed[0]["delay_s"] == 30.0);
+  for (const char* key : {"rms_m", "max_m", "within_delayed_spec_pct", "delayed_spec_tolerance_m", "settling_time_s", "rms_over_delayed_limit"})
+    CHECK(delayed[0].contains(key));
+  REQUIRE(j["causal_limit"]["delayed"].size() == 2);
+  const double limit30 = j["causal_limit"]["delayed"][0]["rms_m"], limit5 = j["causal_limit"]["delayed"][1]["rms_m"];
+  CHECK(limit30 < limit5);
+  CHECK(limit5 < j["causal_limit"]["causal_rms_m"].get<double>());
+  // Better than the real-time output, worse than its own limit.
+  CHECK(delayed[0]["rms_m"].get<double>() < 0.2 * j["filters"]["pole_zero"]["rms_m"].get<double>());
+  CHECK(delayed[0]["rms_over_delayed_limit"].get<double>() > 1.0);
+  CHECK(delayed[0]["rms_over_delayed_limit"].get<double>() < 2.0);
+  CHECK_THAT(heavekit::sim::report_text(j), Catch::Contains("D 30 s, limit"));
+  // The series: row t holds the estimate of the heave at t, empty for the last D.
+  std::istringstream in(slurp(csv));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  for (std::stringstream header(line); std::getline(header, line, ',');) names.push_back(line);
+  const auto column = std::find(names.begin(), names.end(), "pole_zero_delayed_30_heave_m") - names.begin();
+  REQUIRE(column < static_cast<long>(names.size()));
+  double sum = 0.0;
+  int rows = 0, empty = 0;
+  for (std::string row; std::getline(in, row);) {
+    std::vector<std::string> cells;
+    for (std::stringstream cut(row); std::getline(cut, line, ',');) cells.push_back(line);
+    if (cells.size() <= static_cast<std::size_t>(column) || cells[column].empty()) {
+      ++empty;
+      continue;
+    }
+    if (std::stod(cells[0]) < 200.0) continue;
+    const double e = std::stod(cells[column]) - std::stod(cells[1]);
+    sum += e * e;
+    ++rows;
+  }
+  CHECK(empty == 300);  // the last 30 s at 10 rows per second
+  CHECK(std::sqrt(sum / rows) < 0.01);
+  std::remove(csv.c_str());
 }
 
 TEST_CASE("simulate checks its limit (JSON causal_limit.check); a failed check prints no multiples of it") {

@@ -1,5 +1,6 @@
 #include "evaluation_cli.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -44,6 +45,10 @@ void EvaluationCli::add_to(CLI::App& app, const std::string& series_flag) {
       ->capture_default_str();
   app.add_flag("--no-transient-correction", no_transient_correction,
                "run the filters without the runtime's power-on and bias-step corrections (for comparison)");
+  app.add_option("--delay", delays,
+                 "D[,D2,...]: also each filter's delayed heave, estimating the heave D seconds ago (1-600 s; runtime/delayed_heave.h)")
+      ->check(CLI::Validator([](std::string& text) { return text.empty() ? std::string("--delay is empty") : std::string(); },
+                             "D[,D2,...]"));
   app.add_flag("--json", json, "print the report as JSON");
   app.add_option(series_flag, series_path, "write the time series (reference, each filter's heave, estimates, status) as CSV");
   app.add_option("--series-rate", series_rate_hz, "rows per second in the time-series CSV [Hz]")
@@ -79,6 +84,18 @@ sim::RunOptions EvaluationCli::run_options() const {
   o.estimator_window = estimator_window;
   o.settling_cycles = settling_cycles;
   o.transient_correction = !no_transient_correction;
+  if (!delays.empty())
+    for (const std::string& item : split_comma_list(delays, "--delay")) {
+      std::size_t used = 0;
+      double d = NAN;
+      try {
+        d = std::stod(item, &used);
+      } catch (const std::exception&) {
+      }
+      if (used != item.size() || !(d >= 1.0 && d <= 600.0))
+        throw std::invalid_argument("--delay: '" + item + "' is not a delay in [1, 600] s");
+      o.delays_s.push_back(d);
+    }
   return o;
 }
 
@@ -102,6 +119,27 @@ void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const
   for (auto& [name, f] : report["filters"].items()) {
     (void)name;
     if (!f["rms_m"].is_null()) f["rms_over_causal_limit"] = f["rms_m"].get<double>() / lim.causal_rms_m;
+  }
+  // The delayed outputs against the delayed limit at their own D (the grid's, unchecked: the
+  // causal check above vouches for the grid).
+  std::vector<double> delays;
+  for (auto& [name, f] : report["filters"].items()) {
+    (void)name;
+    if (f.contains("delayed"))
+      for (const auto& d : f["delayed"])
+        if (std::find(delays.begin(), delays.end(), d["delay_s"].get<double>()) == delays.end()) delays.push_back(d["delay_s"]);
+  }
+  report["causal_limit"]["delayed"] = nlohmann::json::array();
+  for (double delay : delays) {
+    options.fir_check = false;
+    options.delay_s = delay;
+    const double limit = limit::causal_limit(options).delayed_rms_m;
+    report["causal_limit"]["delayed"].push_back({{"delay_s", delay}, {"rms_m", limit}});
+    for (auto& [name, f] : report["filters"].items()) {
+      (void)name;
+      for (auto& d : f["delayed"])
+        if (d["delay_s"].get<double>() == delay && !d["rms_m"].is_null()) d["rms_over_delayed_limit"] = d["rms_m"].get<double>() / limit;
+    }
   }
 }
 
@@ -136,6 +174,21 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
                              {"rms_first_60s_m", number(e.rms_first_60s_m)},
                              {"time_to_spec_s", number(e.time_to_spec_s)},
                              {"reference_rms_m", number(e.reference_rms_m)}});
+  }
+  for (const auto& r : runs) {
+    nlohmann::json& f = report["filters"][r.name()];
+    if (r.delayed.empty()) continue;
+    f["delayed"] = nlohmann::json::array();
+    auto number = [](bool ok, double x) { return ok && std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+    for (const sim::DelayedRun& d : r.delayed) {
+      const sim::DelayedScore s = sim::score_delayed(d, reference, rate, remove_reference_mean);
+      f["delayed"].push_back({{"delay_s", d.delay_s},
+                              {"settling_time_s", number(s.settled, s.settling_time_s)},
+                              {"rms_m", number(s.settled, s.rms_m)},
+                              {"max_m", number(s.settled, s.max_m)},
+                              {"within_delayed_spec_pct", number(s.settled, 100.0 * s.within_spec_share)},
+                              {"delayed_spec_tolerance_m", number(s.settled, s.spec_tolerance_m)}});
+    }
   }
   report["fixed_window_s"] = {window.begin_s, window.end_s};
   if (!yardstick.empty())

@@ -22,6 +22,7 @@ struct EvaluationCli {
   double settling_cycles = 16.0;
   bool json = false;
   bool no_transient_correction = false;
+  std::string delays;       // --delay: comma-separated seconds, empty: none
   std::string series_path;  // time series CSV, empty: none
   double series_rate_hz = 10.0;
 

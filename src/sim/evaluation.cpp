@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "codegen/table_reader.h"
-#include "heavekit/runtime/adaptive_heave_filter.h"
+#include "heavekit/runtime/delayed_heave.h"
 
 namespace heavekit::sim {
 
@@ -20,6 +20,8 @@ std::string RunOptions::validate() const {
     return "settling cycles must be in [1, 100], got " + std::to_string(settling_cycles);
   if (estimator_window != 256 && estimator_window != 512 && estimator_window != 1024 && estimator_window != 2048)
     return "estimator window must be 256, 512, 1024 or 2048 samples, got " + std::to_string(estimator_window);
+  for (double d : delays_s)
+    if (!(d >= 1.0 && d <= 600.0)) return "delay must be in [1, 600] s, got " + std::to_string(d);
   return {};
 }
 
@@ -54,8 +56,23 @@ FilterRun run_one(const runtime::DesignTableView& table, const std::vector<doubl
   r.omega_p_rad_s.resize(a.size());
   r.amplitude_m.resize(a.size());
   r.omega_c_rad_s.resize(a.size());
+  using Delayed = runtime::DelayedHeave<double, 384, 2400>;  // up to 600 s at the 4 Hz analysis rate
+  std::vector<std::unique_ptr<Delayed>> delayed;
+  for (double d : o.delays_s) {
+    runtime::DelayedOptions<double> options;
+    options.delay_s = d;
+    delayed.push_back(std::make_unique<Delayed>(options));
+    r.delayed.push_back({d, std::vector<double>(a.size(), NAN), std::vector<unsigned>(a.size(), runtime::heave_settling)});
+  }
   for (std::size_t k = 0; k < a.size(); ++k) {
     const auto out = filter->step(a[k]);
+    for (std::size_t i = 0; i < delayed.size(); ++i) {
+      const runtime::DelayedOutput<double> late = delayed[i]->step(*filter, out);
+      const long at = static_cast<long>(k) - std::lround(delayed[i]->delay_s() * rate);
+      if (at < 0) continue;
+      r.delayed[i].heave_m[static_cast<std::size_t>(at)] = late.heave_m;
+      r.delayed[i].status[static_cast<std::size_t>(at)] = late.status;
+    }
     r.heave_m[k] = out.heave_m;
     r.status[k] = out.status;
     r.omega_p_rad_s[k] = static_cast<float>(filter->omega_p_rad_s());
@@ -121,6 +138,35 @@ std::vector<FilterRun> run_filters(const runtime::DesignTableView& table, const 
   for (Family f : o.spectral_families) run(f, true, false);
   if (o.higher_order) run(Family::pole_zero, false, true);
   return runs;
+}
+
+DelayedScore score_delayed(const DelayedRun& run, const std::vector<double>& ref, double rate, bool remove_reference_mean) {
+  DelayedScore s;
+  s.delay_s = run.delay_s;
+  std::size_t end = std::min(run.heave_m.size(), ref.size());
+  while (end > 0 && std::isnan(run.heave_m[end - 1])) --end;  // the last D: not produced yet
+  std::size_t begin = end;
+  while (begin > 0 && !(run.status[begin - 1] & runtime::heave_settling)) --begin;
+  if (begin >= end) return s;
+  s.settled = true;
+  s.settling_time_s = static_cast<double>(begin) / rate;
+  s.scored_s = static_cast<double>(end - begin) / rate;
+  double mean = 0.0, square = 0.0;
+  for (std::size_t k = begin; k < end; ++k) mean += ref[k] / static_cast<double>(end - begin);
+  for (std::size_t k = begin; k < end; ++k) square += (ref[k] - mean) * (ref[k] - mean);
+  s.spec_tolerance_m = std::max(0.02, 0.02 * std::sqrt(2.0 * square / static_cast<double>(end - begin)));
+  const double ref_mean = remove_reference_mean ? mean : 0.0;
+  double sum = 0.0;
+  std::size_t within = 0;
+  for (std::size_t k = begin; k < end; ++k) {
+    const double e = std::fabs(run.heave_m[k] - (ref[k] - ref_mean));
+    sum += e * e;
+    s.max_m = std::max(s.max_m, e);
+    within += e <= s.spec_tolerance_m;
+  }
+  s.rms_m = std::sqrt(sum / static_cast<double>(end - begin));
+  s.within_spec_share = static_cast<double>(within) / static_cast<double>(end - begin);
+  return s;
 }
 
 Score score(const FilterRun& run, const std::vector<double>& ref, double rate, bool remove_reference_mean) {

@@ -22,8 +22,17 @@ struct RunOptions {
   double gravity_m_s2 = 9.80665;        // the runtime's nominal g
   double settling_cycles = 16.0;        // the filter counts as settling for this many 1/ωc
   bool transient_correction = true;     // the runtime's power-on and bias-step corrections (false: as before them)
+  std::vector<double> delays_s;         // delayed outputs to run beside each filter (runtime/delayed_heave.h), 1–600 s
 
   std::string validate() const;  // empty when valid
+};
+
+// A delayed output, aligned with the reference: heave_m[k] estimates the heave at sample k
+// (the runtime produced it at k + delay); NaN where the record ends before it was produced.
+struct DelayedRun {
+  double delay_s = 0.0;
+  std::vector<double> heave_m;
+  std::vector<unsigned> status;  // runtime::HeaveStatus bits, for the instant estimated
 };
 
 struct FilterRun {
@@ -38,6 +47,7 @@ struct FilterRun {
   std::vector<float> omega_p_rad_s, amplitude_m, omega_c_rad_s;  // estimates and design per sample
   std::size_t rejected_samples = 0;
   std::size_t bias_steps_detected = 0;
+  std::vector<DelayedRun> delayed;
 };
 
 std::vector<FilterRun> run_filters(const runtime::DesignTableView& table, const std::vector<double>& accelerometer_m_s2,
@@ -57,6 +67,18 @@ struct Score {
   double omega_p_mean_rad_s = 0.0, amplitude_mean_m = 0.0, omega_c_mean_rad_s = 0.0;
   unsigned status_seen = 0;       // every status bit raised in the scored window
 };
+
+// A delayed output's score, after its status last said settling: RMS and largest error, and
+// the share within max(2 cm, 2 % of the reference amplitude √2·std) (the delayed heave's
+// usual specification).
+struct DelayedScore {
+  double delay_s = 0.0;
+  bool settled = false;
+  double settling_time_s = 0.0, scored_s = 0.0;
+  double rms_m = 0.0, max_m = 0.0, spec_tolerance_m = 0.0, within_spec_share = 0.0;
+};
+DelayedScore score_delayed(const DelayedRun& run, const std::vector<double>& reference_m, double sample_rate_hz,
+                           bool remove_reference_mean = false);
 
 // remove_reference_mean: compare against the reference minus its mean over the window
 // (a recorded position has an arbitrary zero; the filters' output has none).

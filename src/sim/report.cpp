@@ -1,5 +1,6 @@
 #include "sim/report.h"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -201,6 +202,21 @@ std::string report_text(const nlohmann::json& r) {
       out << "\n";
     }
   }
+  if (r.contains("causal_limit") && r["causal_limit"].contains("delayed") && !r["causal_limit"]["delayed"].empty()) {
+    out << "delayed heave (RMS [m] / multiple of the delayed limit / share within max(2 cm, 2 %) [%]):\n";
+    for (const auto& limit : r["causal_limit"]["delayed"]) {
+      const double delay = limit["delay_s"].get<double>();
+      out << "  D " << num(limit["delay_s"], "%.0f") << " s, limit " << num(limit["rms_m"], "%.4f") << " m:";
+      for (const std::string& name : reported_names()) {
+        if (!r.at("filters").contains(name) || !r["filters"][name].contains("delayed")) continue;
+        for (const auto& d : r["filters"][name]["delayed"])
+          if (d["delay_s"].get<double>() == delay)
+            out << " " << name << " " << num(d["rms_m"], "%.4f") << "/" << num(d.value("rms_over_delayed_limit", nlohmann::json()), "%.2f")
+                << "/" << num(d["within_delayed_spec_pct"], "%.1f");
+      }
+      out << "\n";
+    }
+  }
   if (r.contains("truth"))
     out << "truth: wp " << num(r["truth"]["omega_p_rad_s"], "%.3f") << " rad/s, Ap " << num(r["truth"]["amplitude_m"], "%.3f")
         << " m\n";
@@ -226,13 +242,19 @@ std::string time_series_csv(const std::vector<FilterRun>& runs, const std::vecto
   for (const auto& r : runs) {
     const std::string n = r.name();
     out << "," << n << "_heave_m," << n << "_omega_p_rad_s," << n << "_amplitude_m," << n << "_omega_c_rad_s," << n << "_status";
+    for (const DelayedRun& d : r.delayed) out << "," << n << "_delayed_" << d.delay_s << "_heave_m";
   }
   out << "\n";
   for (std::size_t k = 0; k < reference.size(); k += every) {
     out << static_cast<double>(k) / rate << "," << reference[k];
-    for (const auto& r : runs)
+    for (const auto& r : runs) {
       out << "," << r.heave_m[k] << "," << r.omega_p_rad_s[k] << "," << r.amplitude_m[k] << "," << r.omega_c_rad_s[k] << ","
           << r.status[k];
+      for (const DelayedRun& d : r.delayed) {  // empty where the runtime has not produced it yet
+        out << ",";
+        if (!std::isnan(d.heave_m[k])) out << d.heave_m[k];
+      }
+    }
     out << "\n";
   }
   return out.str();

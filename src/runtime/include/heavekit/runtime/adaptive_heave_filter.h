@@ -130,7 +130,7 @@ class AdaptiveHeaveFilter {
     refused_ = false;
     bias_steps_detected_ = 0;
     bias_step_left_ = T(0);
-    last_bias_step_m_s2_ = T(0);
+    last_bias_step_m_s2_ = last_bias_step_sample_ = T(0);
     bias_step_open_ = bias_step_episode_ = false;
     corrector_.configure(o_.transients, o_.sample_rate_hz);
     detector_.configure(o_.bias_steps, o_.sample_rate_hz, o_.sigma2);
@@ -225,6 +225,12 @@ class AdaptiveHeaveFilter {
   T bias_estimate_m_s2() const noexcept { return corrector_.bias_m_s2(); }
   // 1σ of the transient correction now in the output (0 when none is running) [m].
   T correction_sd_m() const noexcept { return corrector_.correction_sd_m(); }
+  // The input sample, counted from the start, at which the last detected bias step happened.
+  T last_bias_step_sample() const noexcept { return last_bias_step_sample_; }
+  // Samples since the start (or since the last-resort restart).
+  std::size_t samples_since_start() const noexcept { return samples_since_start_; }
+  const SeaStateEstimator<T, N>& sea_state_estimator() const noexcept { return estimator_; }
+  const AdaptiveOptions<T>& options() const noexcept { return o_; }
   T omega_p_rad_s() const noexcept { return estimator_.omega_p_rad_s(); }
   T amplitude_m() const noexcept { return estimator_.amplitude_m(); }
   const FilterDesign<T>& design() const noexcept { return design_; }
@@ -277,6 +283,7 @@ class AdaptiveHeaveFilter {
   void start_bias_step(const BiasStepDetection<T>& d) noexcept {
     ++bias_steps_detected_;
     last_bias_step_m_s2_ = d.size_m_s2;
+    last_bias_step_sample_ = T(samples_since_start_) - d.samples_since_step;
     const T tau = d.samples_since_step / o_.sample_rate_hz, db = d.size_m_s2;
     const T dt = T(1.5) / o_.bias_steps.block_rate_hz;  // 1σ of the step's time
     const T sb = d.size_sd_m_s2;
@@ -429,7 +436,7 @@ class AdaptiveHeaveFilter {
   TransientCorrector<T> corrector_;
   BiasStepDetector<T> detector_;
   std::size_t bias_steps_detected_ = 0;
-  T bias_step_left_ = T(0), last_bias_step_m_s2_ = T(0);  // bias_step_left_: samples
+  T bias_step_left_ = T(0), last_bias_step_m_s2_ = T(0), last_bias_step_sample_ = T(0);  // samples
   bool bias_step_open_ = false, bias_step_episode_ = false;  // the episode running is a bias step's
 };
 

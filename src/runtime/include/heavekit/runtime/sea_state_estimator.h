@@ -91,19 +91,12 @@ class SeaStateEstimator {
     tracked_ = T(0);
     status_ = sea_state_settling;
     have_good_ = false;
-    estimates_ = 0;
+    estimates_ = window_samples_ = 0;
   }
 
   // One raw sample (gravity removed). Returns true when a new estimate was published.
   bool add(T acceleration) noexcept {
-    T y = acceleration;
-    for (int s = 0; s < 2; ++s) {  // direct form II transposed biquads
-      const Biquad& c = aa_[s];
-      const T out = c.b0 * y + aa_state_[s][0];
-      aa_state_[s][0] = c.b1 * y - c.a1 * out + aa_state_[s][1];
-      aa_state_[s][1] = c.b2 * y - c.a2 * out;
-      y = out;
-    }
+    const T y = anti_alias(acceleration, aa_state_);
     if (++phase_ < decimation_) return false;
     phase_ = 0;
     buffer_[count_ % N] = y;
@@ -128,6 +121,32 @@ class SeaStateEstimator {
   // Estimates published since reset, provisional ones included (0: the defaults are in use).
   std::size_t estimates() const noexcept { return estimates_; }
 
+  // For what runs on the same stream (delayed_heave.h): the anti-aliased samples at the
+  // analysis rate, the averaged spectrum they give, and the anti-alias filter's response.
+  std::size_t decimated_count() const noexcept { return count_; }
+  // The samples behind the latest spectrum: below N for the provisional ones.
+  std::size_t spectrum_window_samples() const noexcept { return window_samples_; }
+  T last_decimated() const noexcept { return count_ ? buffer_[(count_ - 1) % N] : T(0); }
+  std::size_t decimation() const noexcept { return decimation_; }
+  T analysis_dt_s() const noexcept { return dt_; }
+  // One-sided acceleration PSD per rad/s at bins k·bin_width_rad_s(), k < N/2, noise included.
+  const std::array<T, N / 2>& acceleration_psd() const noexcept { return spectrum_; }
+  // The anti-alias cascade's frequency response at ω [rad/s] (the input rate's z = e^{jω/fs}).
+  std::complex<double> anti_alias_response(double omega_rad_s) const noexcept {
+    const std::complex<double> z = std::polar(1.0, -omega_rad_s / double(o_.sample_rate_hz));  // z⁻¹
+    std::complex<double> h = 1.0;
+    for (const Biquad& c : aa_)
+      h *= (double(c.b0) + double(c.b1) * z + double(c.b2) * z * z) / (1.0 + double(c.a1) * z + double(c.a2) * z * z);
+    return h;
+  }
+  // The cascade's unit-step response `samples` input samples after the step (1 at 0 lag).
+  T anti_alias_step(std::size_t samples) const noexcept {
+    std::array<T, 2> state[2]{};
+    T y = T(0);
+    for (std::size_t n = 0; n <= samples; ++n) y = anti_alias(T(1), state);
+    return y;
+  }
+
  private:
   struct Biquad {
     T b0, b1, b2, a1, a2;
@@ -142,6 +161,17 @@ class SeaStateEstimator {
       aa_[s] = {K * K * norm, T(2) * K * K * norm, K * K * norm, T(2) * (K * K - T(1)) * norm,
                 (T(1) - K / q[s] + K * K) * norm};
     }
+  }
+
+  T anti_alias(T y, std::array<T, 2> (&state)[2]) const noexcept {
+    for (int s = 0; s < 2; ++s) {  // direct form II transposed biquads
+      const Biquad& c = aa_[s];
+      const T out = c.b0 * y + state[s][0];
+      state[s][0] = c.b1 * y - c.a1 * out + state[s][1];
+      state[s][1] = c.b2 * y - c.a2 * out;
+      y = out;
+    }
+    return y;
   }
 
   T heave_psd(std::size_t k) const noexcept { return heave_[k]; }
@@ -182,6 +212,7 @@ class SeaStateEstimator {
   // padded), which the first full window replaces; it publishes a settling estimate.
   void update(std::size_t length) noexcept {
     // Hann-windowed periodogram → one-sided acceleration PSD per rad/s, averaged.
+    window_samples_ = length;
     T power_sum = window_power_;
     if (length < N) {
       T mean = T(0);
@@ -336,7 +367,7 @@ class SeaStateEstimator {
   T omega_p_ = T(0), amplitude_ = T(0), tracked_ = T(0);
   unsigned status_ = sea_state_settling;
   bool have_good_ = false, changed_ = false;
-  std::size_t estimates_ = 0;
+  std::size_t estimates_ = 0, window_samples_ = 0;
 };
 
 }  // namespace heavekit::runtime
