@@ -10,6 +10,7 @@
 #include "heavekit/runtime/delayed_heave.h"
 #include "limit/wiener.h"
 #include "sim/evaluation.h"
+#include "sim/offline.h"
 #include "sim/scenario.h"
 
 using namespace heavekit;
@@ -20,6 +21,10 @@ codegen::LoadedDesignTables default_tables() {
   return codegen::load_design_tables(std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string());
 }
 
+}  // namespace
+
+#ifndef HEAVEKIT_SANITIZED  // a 30-minute record through three smoothers: CI's Release run covers it
+namespace {
 std::vector<sim::FilterRun> run_pole_zero(const sim::Scenario& s, const sim::Trial& trial, std::vector<double> delays) {
   sim::RunOptions o;
   o.families = {Family::pole_zero};
@@ -37,7 +42,6 @@ double delayed_limit(const sim::Scenario& s, double delay_s) {
 
 }  // namespace
 
-#ifndef HEAVEKIT_SANITIZED  // a 30-minute record through three smoothers: CI's Release run covers it
 TEST_CASE("constant-bias: the delayed heave within 1.6× its delayed limit at D 30 s, 1.7× at 150 s and 1.8× at 5 s, valid from 4.5 minutes on") {
   const sim::Scenario s = sim::scenario("constant-bias");
   const sim::Trial trial = sim::run_trial(s);
@@ -79,6 +83,30 @@ TEST_CASE("transients: a detected 0.1 m/s² bias step costs the delayed heave ce
   CHECK(flagged);
   CHECK(peak < 0.03);  // measured 0.012 m; the real-time output's is 0.17-0.43 m
   CHECK(before < 0.01);
+}
+TEST_CASE("the offline smoother: within 1.5× the non-causal limit on constant-bias and on a 16 s long swell") {
+  for (const bool swell : {false, true}) {
+    sim::Scenario s = sim::scenario(swell ? "long-swell" : "constant-bias");
+    if (swell) s.sea.systems[0].omega_p_rad_s = 2.0 * M_PI / 16.0;
+    const sim::Trial trial = sim::run_trial(s);
+    std::vector<double> motion(trial.accelerometer_m_s2.size());
+    for (std::size_t k = 0; k < motion.size(); ++k) motion[k] = trial.accelerometer_m_s2[k] - 9.80665;
+    sim::OfflineSmootherOptions o;
+    o.sigma2 = s.imu.sigma2_m2_s3;
+    const double peak = sim::dominant_frequency(motion, s.sample_rate_hz, 0.15);
+    const sim::OfflineSmoother smoother = sim::offline_smoother(motion, s.sample_rate_hz, peak, o);
+    limit::LimitOptions lo = sim::limit_options(s);
+    lo.fir_check = false;
+    const double bound = limit::causal_limit(lo).noncausal_rms_m;
+    double sum = 0.0;
+    for (std::size_t k = smoother.valid_begin; k < smoother.valid_end; ++k)
+      sum += std::pow(smoother.heave_m[k] - trial.truth.heave_m[k], 2);
+    const double rms = std::sqrt(sum / double(smoother.valid_end - smoother.valid_begin));
+    INFO(s.name << ": ωp " << peak << " rad/s, RMS " << rms << " m over samples " << smoother.valid_begin << "-"
+                << smoother.valid_end << ", non-causal limit " << bound << " m");
+    CHECK(rms < 1.5 * bound);  // measured 1.34× and 1.13×
+    CHECK(rms > bound);
+  }
 }
 #endif
 

@@ -94,7 +94,7 @@ TEST_CASE("simulate: each bad input names the option, exits 2, and leaves an exi
   std::remove(csv.c_str());
 }
 
-TEST_CASE("replay on the model-test record (Froude 1:25): gravity detected, every filter settles near the yardstick") {
+TEST_CASE("replay on the model-test record (Froude 1:25): gravity detected, every filter settles near the offline smoother") {
   const auto r = run_cli("replay " + flume + " --json", source);
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.out);
@@ -106,7 +106,7 @@ TEST_CASE("replay on the model-test record (Froude 1:25): gravity detected, ever
     INFO(f);
     const auto& x = j["filters"][f];
     REQUIRE(x["settled"] == true);
-    CHECK(x["rms_m"].get<double>() < 1.3 * x["offline_yardstick_rms_m"].get<double>());
+    CHECK(x["rms_m"].get<double>() < 1.3 * x["offline_smoother_rms_m"].get<double>());
     CHECK(x["within_spec_pct"].get<double>() > 95.0);
     // The camera's lag (README of the data: tens of ms at model scale, ×5 here). The
     // standard filter's settled window now starts at 32 s, when its power-on fit is firm
@@ -115,24 +115,31 @@ TEST_CASE("replay on the model-test record (Froude 1:25): gravity detected, ever
     CHECK(x["best_lag_s"].get<double>() > (std::string(f) == "standard" ? -0.15 : 0.0));
     CHECK(x["best_lag_s"].get<double>() < 0.5);
     // Against the causal limit for the reference's own spectrum: far above it, as the
-    // yardstick is (sensor and reference disagree by more than the limit allows).
+    // offline smoother is (sensor and reference disagree by more than the limit allows).
     CHECK(x["rms_over_causal_limit"].get<double>() == Approx(x["rms_m"].get<double>() / j["causal_limit"]["causal_rms_m"].get<double>()));
     CHECK(x["rms_over_causal_limit"].get<double>() > 1.0);
   }
   CHECK(j["causal_limit"]["sea"] == "the reference heave's Welch spectrum");
 }
 
-TEST_CASE("the zero-phase yardstick matches NumPy's on the trimmed record") {
+TEST_CASE("the offline smoother matches NumPy's on the trimmed record") {
   const std::string path = source + "/tests/data/flume_4101_2_trimmed.csv";
   const auto c = heavekit::io::read_csv_columns(heavekit::io::read_file(path), path,
                                                 {"Heave [m]", "ACC_Heave_SB [m/s2]", "ACC_HEAVE_PS [m/s2]"});
   std::vector<double> a(c[0].size());
   for (std::size_t k = 0; k < a.size(); ++k) a[k] = 0.5 * (c[1][k] + c[2][k]);
   const double peak = heavekit::sim::dominant_frequency(a, 200.0, 0.75);
-  const auto x = heavekit::sim::zero_phase_heave(a, 200.0, 0.5 * peak, 2.0 * peak);
+  heavekit::sim::OfflineSmootherOptions o;
+  o.sigma2 = 1e-5;
+  const auto x = heavekit::sim::offline_smoother(a, 200.0, peak, o);
   // tests/data/README.md: numpy.fft on the same file, model scale, whole record.
   CHECK(peak == Approx(7.0685834705770345).epsilon(1e-12));
-  CHECK(heavekit::sim::rms_difference(x, c[0], 0, x.size()) == Approx(0.0008634724909739299).epsilon(1e-9));
+  CHECK(x.smoothing_bins == 1);
+  CHECK(x.valid_begin == 1422);
+  CHECK(x.valid_end == 4978);
+  CHECK(heavekit::sim::rms_difference(x.heave_m, c[0], x.valid_begin, x.valid_end) == Approx(0.0008894817582186376).epsilon(1e-9));
+  CHECK(x.heave_m[x.valid_begin] == Approx(0.003928357439827865).epsilon(1e-9));
+  CHECK(x.heave_m[a.size() / 2] == Approx(0.0036604730523577085).epsilon(1e-9));
 }
 
 TEST_CASE("replay: bad records name the row and column, exit 2") {

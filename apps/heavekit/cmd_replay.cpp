@@ -112,9 +112,12 @@ Command add_replay_command(CLI::App& root) {
     std::vector<double> motion(accel.size());
     for (std::size_t k = 0; k < accel.size(); ++k) motion[k] = accel[k] - units::standard_gravity_m_s2;
     const double peak = o->omega_p ? *o->omega_p : sim::dominant_frequency(motion, rate, 0.15);
-    const std::vector<double> yardstick = sim::zero_phase_heave(motion, rate, 0.5 * peak, 2.0 * peak);
+    // The yardstick: the offline smoother, the best the record's own spectrum allows with the future known.
+    nlohmann::json smoother;
+    const sim::OfflineSmoother offline = offline_heave(motion, rate, options.sigma2_m2_s3, peak, smoother);
     const std::vector<sim::Event> power_on{{"power_on", 0.0, 0.0, 0.0}};
-    nlohmann::json report = evaluate(o->evaluation, options, accel, reference, rate, true, power_on, yardstick);
+    nlohmann::json report = evaluate(o->evaluation, options, accel, reference, rate, true, power_on, &offline);
+    if (o->evaluation.offline) report["offline_smoother"]["design"] = smoother;
     if (!o->no_limit) {
       // The best causal linear estimator had it known the reference heave's spectrum (Welch)
       // and the σn² the designs assume: an optimistic limit (the sensor's other errors aside).
@@ -131,7 +134,7 @@ Command add_replay_command(CLI::App& root) {
                         {"reference_delay_s", o->reference_delay_s},
                         {"duration_s", duration},
                         {"dominant_omega_rad_s", peak},
-                        {"offline_yardstick", "zero-phase FFT double integration over 0.5-2 x dominant_omega_rad_s (non-causal)"},
+                        {"offline_smoother", smoother},
                         {"sigma2_source", o->sigma2 ? "--sigma2" : o->noise_density ? "--noise-density" : "estimated from the record"},
                         {"noise_estimate",
                          {{"sigma2_m2_s3", noise.sigma2_m2_s3},

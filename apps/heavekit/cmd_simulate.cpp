@@ -150,8 +150,16 @@ Command add_simulate_command(CLI::App& root) {
     const auto start = std::chrono::steady_clock::now();
     const sim::Trial trial = sim::run_trial(s);
     const auto synthesized = std::chrono::steady_clock::now();
-    nlohmann::json report =
-        evaluate(o->evaluation, options, trial.accelerometer_m_s2, trial.truth.heave_m, s.sample_rate_hz, false, sim::events_of(s));
+    nlohmann::json smoother;
+    std::optional<sim::OfflineSmoother> offline;
+    if (o->evaluation.offline) {
+      std::vector<double> motion(trial.accelerometer_m_s2.size());
+      for (std::size_t k = 0; k < motion.size(); ++k) motion[k] = trial.accelerometer_m_s2[k] - options.gravity_m_s2;
+      offline = offline_heave(motion, s.sample_rate_hz, options.sigma2_m2_s3, 0.0, smoother);
+    }
+    nlohmann::json report = evaluate(o->evaluation, options, trial.accelerometer_m_s2, trial.truth.heave_m, s.sample_rate_hz,
+                                     false, sim::events_of(s), offline ? &*offline : nullptr);
+    if (o->evaluation.offline) report["offline_smoother"]["design"] = smoother;
     const auto done = std::chrono::steady_clock::now();
     const double synthesis_s = std::chrono::duration<double>(synthesized - start).count();
     const double filters_s = std::chrono::duration<double>(done - synthesized).count();

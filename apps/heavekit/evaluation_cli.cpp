@@ -49,6 +49,9 @@ void EvaluationCli::add_to(CLI::App& app, const std::string& series_flag) {
                  "D[,D2,...]: also each filter's delayed heave, estimating the heave D seconds ago (1-600 s; runtime/delayed_heave.h)")
       ->check(CLI::Validator([](std::string& text) { return text.empty() ? std::string("--delay is empty") : std::string(); },
                              "D[,D2,...]"));
+  app.add_flag("--offline", offline,
+               "also the offline smoother: the two-sided Wiener estimate from the whole record's own spectrum and σn² "
+               "(sim/offline.h), scored, and its heave in the series");
   app.add_flag("--json", json, "print the report as JSON");
   app.add_option(series_flag, series_path, "write the time series (reference, each filter's heave, estimates, status) as CSV");
   app.add_option("--series-rate", series_rate_hz, "rows per second in the time-series CSV [Hz]")
@@ -120,6 +123,8 @@ void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const
     (void)name;
     if (!f["rms_m"].is_null()) f["rms_over_causal_limit"] = f["rms_m"].get<double>() / lim.causal_rms_m;
   }
+  if (report.contains("offline_smoother") && report["offline_smoother"].contains("rms_m"))
+    report["offline_smoother"]["rms_over_noncausal_limit"] = report["offline_smoother"]["rms_m"].get<double>() / lim.noncausal_rms_m;
   // The delayed outputs against the delayed limit at their own D (the grid's, unchecked: the
   // causal check above vouches for the grid).
   std::vector<double> delays;
@@ -143,9 +148,24 @@ void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const
   }
 }
 
+sim::OfflineSmoother offline_heave(const std::vector<double>& motion, double rate, double sigma2, double omega_p,
+                                   nlohmann::json& about) {
+  const double peak = omega_p > 0.0 ? omega_p : sim::dominant_frequency(motion, rate, 0.15);
+  sim::OfflineSmootherOptions o;
+  o.sigma2 = sigma2;
+  sim::OfflineSmoother smoother = sim::offline_smoother(motion, rate, peak, o);
+  about = {{"method", "two-sided Wiener from the record's own periodogram and σn² (sim/offline.h)"},
+           {"omega_p_rad_s", peak},
+           {"band_low_rad_s", smoother.band_low_rad_s},
+           {"smoothing_bins", smoother.smoothing_bins},
+           {"valid_s", {double(smoother.valid_begin) / rate, double(smoother.valid_end) / rate}},
+           {"sigma2_m2_s3", sigma2}};
+  return smoother;
+}
+
 nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const std::vector<double>& accelerometer,
                         const std::vector<double>& reference, double rate, bool remove_reference_mean,
-                        const std::vector<sim::Event>& events, const std::vector<double>& yardstick) {
+                        const std::vector<sim::Event>& events, const sim::OfflineSmoother* offline) {
   if (const std::string e = options.validate(); !e.empty()) throw std::invalid_argument(e);
   const codegen::LoadedDesignTables loaded =
       codegen::load_design_tables(cli.tables, options.higher_order ? cli.higher_order_tables : std::string());
@@ -156,7 +176,7 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
   for (const auto& r : runs) scores.push_back(sim::score(r, reference, rate, remove_reference_mean));
   if (!cli.series_path.empty()) {
     const auto every = static_cast<std::size_t>(std::max(1.0, std::round(rate / cli.series_rate_hz)));
-    io::write_file_atomically(cli.series_path, sim::time_series_csv(runs, reference, rate, every));
+    io::write_file_atomically(cli.series_path, sim::time_series_csv(runs, reference, rate, every, cli.offline && offline ? &offline->heave_m : nullptr));
   }
   nlohmann::json report;
   report["filters"] = sim::filters_report(runs, scores);
@@ -191,15 +211,32 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
     }
   }
   report["fixed_window_s"] = {window.begin_s, window.end_s};
-  if (!yardstick.empty())
+  if (offline) {
+    const std::vector<double>& heave = offline->heave_m;
+    const std::size_t begin = offline->valid_begin, end = std::min({offline->valid_end, heave.size(), reference.size()});
+    auto rms = [&](std::size_t from, std::size_t to) {
+      return remove_reference_mean ? sim::rms_difference(heave, reference, from, to)
+                                   : sim::rms_over(heave, reference, rate, {from / rate, to / rate}, false);
+    };
     for (std::size_t i = 0; i < runs.size(); ++i) {
-      if (!scores[i].settled) continue;
-      const auto begin = static_cast<std::size_t>(std::llround(scores[i].settling_time_s * rate));
-      const double yard = sim::rms_difference(yardstick, reference, begin, std::min(yardstick.size(), reference.size()));
+      const auto settled = static_cast<std::size_t>(std::llround(scores[i].settling_time_s * rate));
+      if (!scores[i].settled || std::max(settled, begin) >= end) continue;
+      const double smoother = rms(std::max(settled, begin), end);
       nlohmann::json& f = report["filters"][runs[i].name()];
-      f["offline_yardstick_rms_m"] = yard;
-      f["rms_pct_of_offline_yardstick"] = 100.0 * scores[i].rms_m / yard;
+      f["offline_smoother_rms_m"] = smoother;
+      f["rms_pct_of_offline_smoother"] = 100.0 * scores[i].rms_m / smoother;
     }
+    if (cli.offline) {
+      double worst = 0.0, mean = 0.0;
+      if (remove_reference_mean)
+        for (std::size_t k = begin; k < end; ++k) mean += reference[k] / static_cast<double>(end - begin);
+      for (std::size_t k = begin; k < end; ++k) worst = std::max(worst, std::fabs(heave[k] - (reference[k] - mean)));
+      report["offline_smoother"]["rms_m"] = rms(begin, end);
+      report["offline_smoother"]["max_m"] = worst;
+      report["offline_smoother"]["rms_whole_record_m"] = rms(0, std::min(heave.size(), reference.size()));
+      report["offline_smoother"]["scored_s"] = {begin / rate, end / rate};
+    }
+  }
   report["run"] = {{"mode", options.adaptive ? "adaptive" : "fixed"},
                    {"design_sigma2_m2_s3", options.sigma2_m2_s3},
                    {"nominal_omega_p_rad_s", options.nominal_omega_p_rad_s},

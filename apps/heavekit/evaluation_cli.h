@@ -10,6 +10,7 @@
 #include "limit/wiener.h"
 #include "sim/evaluation.h"
 #include "sim/events.h"
+#include "sim/offline.h"
 
 namespace heavekit::cli {
 
@@ -23,6 +24,7 @@ struct EvaluationCli {
   bool json = false;
   bool no_transient_correction = false;
   std::string delays;       // --delay: comma-separated seconds, empty: none
+  bool offline = false;     // --offline: score and write the offline smoother too
   std::string series_path;  // time series CSV, empty: none
   double series_rate_hz = 10.0;
 
@@ -35,13 +37,20 @@ struct EvaluationCli {
 // Runs the filters over `accelerometer_m_s2` through the tables, scores each against
 // `reference_m` (after its own settling, over the fixed window, and after each of `events`:
 // sim/events.h), writes the series file if asked, and returns {"filters": ..., "run": ...}.
-// A non-empty `yardstick_m` (sim/offline.h) is scored over each filter's window too.
+// A given `offline` smoother (sim/offline.h) is scored over each filter's window too (within
+// its valid interior), and with --offline on its own (report["offline_smoother"]) and in the series.
 nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const std::vector<double>& accelerometer_m_s2,
                         const std::vector<double>& reference_m, double sample_rate_hz, bool remove_reference_mean,
-                        const std::vector<sim::Event>& events, const std::vector<double>& yardstick_m = {});
+                        const std::vector<sim::Event>& events, const sim::OfflineSmoother* offline = nullptr);
+
+// The offline smoother of a record (gravity removed), designed for its dominant frequency
+// (or `omega_p_rad_s` when > 0) and the run's σn²; its settings in `about`.
+sim::OfflineSmoother offline_heave(const std::vector<double>& motion_m_s2, double sample_rate_hz, double sigma2,
+                                   double omega_p_rad_s, nlohmann::json& about);
 
 // Adds report["causal_limit"] (limit/wiener.h for `options`, `sea` saying which sea) and
-// each filter's rms_over_causal_limit.
+// each filter's rms_over_causal_limit; the delayed outputs' and the offline smoother's
+// multiples of their limits.
 void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const std::string& sea);
 
 // "a,b,c" -> {"a", "b", "c"}; throws std::invalid_argument naming `option` when empty.

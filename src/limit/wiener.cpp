@@ -9,6 +9,8 @@
 #include <unsupported/Eigen/FFT>
 #include <vector>
 
+#include "heavekit/runtime/toeplitz.h"
+
 namespace heavekit::limit {
 
 const char* to_string(Bias b) {
@@ -70,28 +72,11 @@ namespace {
 
 using cvec = std::vector<std::complex<double>>;
 
-// T x = y for the symmetric positive definite Toeplitz T with first column r (Levinson).
+// T x = y for the symmetric positive definite Toeplitz T with first column r (Levinson);
+// NaN where the recursion fails, so that the check built on it cannot pass.
 std::vector<double> levinson(const std::vector<double>& r, const std::vector<double>& y) {
-  const std::size_t n = r.size();
-  std::vector<double> f{1.0 / r[0]}, x{y[0] / r[0]}, next(n);
-  f.reserve(n);
-  x.reserve(n);
-  for (std::size_t k = 1; k < n; ++k) {
-    double ef = 0.0, ex = 0.0;
-    for (std::size_t i = 0; i < k; ++i) {
-      ef += r[k - i] * f[i];
-      ex += r[k - i] * x[i];
-    }
-    const double d = 1.0 - ef * ef;
-    next.assign(k + 1, 0.0);
-    for (std::size_t i = 0; i <= k; ++i) {
-      const double fi = i < k ? f[i] : 0.0, bi = i > 0 ? f[k - i] : 0.0;  // [f; 0] and [0; reverse f]
-      next[i] = (fi - ef * bi) / d;
-    }
-    f.assign(next.begin(), next.begin() + static_cast<long>(k + 1));
-    x.push_back(0.0);
-    for (std::size_t i = 0; i <= k; ++i) x[i] += (y[k] - ex) * f[k - i];
-  }
+  std::vector<double> f(r.size()), x(r.size());
+  if (!runtime::levinson_solve(r.data(), y.data(), f.data(), x.data(), r.size())) x.assign(r.size(), NAN);
   return x;
 }
 

@@ -119,6 +119,40 @@ double best_lag_s(const std::vector<double>& est, const std::vector<double>& ref
   return (static_cast<double>(best) + offset) / rate;
 }
 
+// The reference over [begin, end): its mean and amplitude √2·std.
+struct ReferenceStats {
+  double mean = 0.0, amplitude_m = 0.0;
+};
+ReferenceStats reference_stats(const std::vector<double>& ref, std::size_t begin, std::size_t end) {
+  ReferenceStats r;
+  double square = 0.0;
+  for (std::size_t k = begin; k < end; ++k) r.mean += ref[k];
+  r.mean /= static_cast<double>(end - begin);
+  for (std::size_t k = begin; k < end; ++k) square += (ref[k] - r.mean) * (ref[k] - r.mean);
+  r.amplitude_m = std::sqrt(2.0 * square / static_cast<double>(end - begin));
+  return r;
+}
+
+// RMS and largest |est − (ref − ref_mean)| over [begin, end), and the share within `tolerance`.
+struct ErrorStats {
+  double rms_m = 0.0, max_m = 0.0, within_share = 0.0;
+};
+ErrorStats error_stats(const std::vector<double>& est, const std::vector<double>& ref, std::size_t begin, std::size_t end,
+                       double ref_mean, double tolerance) {
+  ErrorStats s;
+  double sum = 0.0;
+  std::size_t within = 0;
+  for (std::size_t k = begin; k < end; ++k) {
+    const double e = std::fabs(est[k] - (ref[k] - ref_mean));
+    sum += e * e;
+    s.max_m = std::max(s.max_m, e);
+    within += e <= tolerance;
+  }
+  s.rms_m = std::sqrt(sum / static_cast<double>(end - begin));
+  s.within_share = static_cast<double>(within) / static_cast<double>(end - begin);
+  return s;
+}
+
 }  // namespace
 
 std::vector<FilterRun> run_filters(const runtime::DesignTableView& table, const std::vector<double>& a, double rate,
@@ -151,21 +185,10 @@ DelayedScore score_delayed(const DelayedRun& run, const std::vector<double>& ref
   s.settled = true;
   s.settling_time_s = static_cast<double>(begin) / rate;
   s.scored_s = static_cast<double>(end - begin) / rate;
-  double mean = 0.0, square = 0.0;
-  for (std::size_t k = begin; k < end; ++k) mean += ref[k] / static_cast<double>(end - begin);
-  for (std::size_t k = begin; k < end; ++k) square += (ref[k] - mean) * (ref[k] - mean);
-  s.spec_tolerance_m = std::max(0.02, 0.02 * std::sqrt(2.0 * square / static_cast<double>(end - begin)));
-  const double ref_mean = remove_reference_mean ? mean : 0.0;
-  double sum = 0.0;
-  std::size_t within = 0;
-  for (std::size_t k = begin; k < end; ++k) {
-    const double e = std::fabs(run.heave_m[k] - (ref[k] - ref_mean));
-    sum += e * e;
-    s.max_m = std::max(s.max_m, e);
-    within += e <= s.spec_tolerance_m;
-  }
-  s.rms_m = std::sqrt(sum / static_cast<double>(end - begin));
-  s.within_spec_share = static_cast<double>(within) / static_cast<double>(end - begin);
+  const ReferenceStats reference = reference_stats(ref, begin, end);
+  s.spec_tolerance_m = std::max(0.02, 0.02 * reference.amplitude_m);
+  const ErrorStats e = error_stats(run.heave_m, ref, begin, end, remove_reference_mean ? reference.mean : 0.0, s.spec_tolerance_m);
+  s.rms_m = e.rms_m, s.max_m = e.max_m, s.within_spec_share = e.within_share;
   return s;
 }
 
@@ -189,28 +212,19 @@ Score score(const FilterRun& run, const std::vector<double>& ref, double rate, b
   s.settled = true;
   s.settling_time_s = static_cast<double>(begin) / rate;
   s.scored_s = static_cast<double>(n - begin) / rate;
-  double mean = 0.0, square = 0.0;
-  for (std::size_t k = begin; k < n; ++k) mean += ref[k];
-  mean /= static_cast<double>(n - begin);
-  for (std::size_t k = begin; k < n; ++k) square += (ref[k] - mean) * (ref[k] - mean);
-  const double ref_amplitude = std::sqrt(2.0 * square / static_cast<double>(n - begin));
-  const double ref_mean = remove_reference_mean ? mean : 0.0;
-  s.spec_tolerance_m = std::max(0.05, 0.05 * ref_amplitude);
-  double sum = 0.0, wp = 0.0, ap = 0.0, wc = 0.0;
-  std::size_t within = 0;
+  const ReferenceStats reference = reference_stats(ref, begin, n);
+  const double ref_mean = remove_reference_mean ? reference.mean : 0.0;
+  s.spec_tolerance_m = std::max(0.05, 0.05 * reference.amplitude_m);
+  const ErrorStats e = error_stats(run.heave_m, ref, begin, n, ref_mean, s.spec_tolerance_m);
+  s.rms_m = e.rms_m, s.max_m = e.max_m, s.within_spec_share = e.within_share;
+  double wp = 0.0, ap = 0.0, wc = 0.0;
   for (std::size_t k = begin; k < n; ++k) {
-    const double e = std::fabs(run.heave_m[k] - (ref[k] - ref_mean));
-    sum += e * e;
-    s.max_m = std::max(s.max_m, e);
-    within += e <= s.spec_tolerance_m;
     wp += run.omega_p_rad_s[k];
     ap += run.amplitude_m[k];
     wc += run.omega_c_rad_s[k];
     s.status_seen |= run.status[k];
   }
   const double count = static_cast<double>(n - begin);
-  s.rms_m = std::sqrt(sum / count);
-  s.within_spec_share = within / count;
   s.omega_p_mean_rad_s = wp / count;
   s.amplitude_mean_m = ap / count;
   s.omega_c_mean_rad_s = wc / count;

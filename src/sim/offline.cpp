@@ -1,6 +1,7 @@
 #include "sim/offline.h"
 
 #include <cmath>
+#include <algorithm>
 #include <complex>
 #include <stdexcept>
 
@@ -41,16 +42,63 @@ double dominant_frequency(const std::vector<double>& a, double rate, double omeg
   return peak;
 }
 
-std::vector<double> zero_phase_heave(const std::vector<double>& a, double rate, double lo, double hi) {
-  if (a.size() < 4 || !(lo > 0.0 && hi > lo)) throw std::invalid_argument("zero_phase_heave: bad record or band");
-  std::vector<std::complex<double>> spectrum = centred_spectrum(a);
-  const double n = static_cast<double>(a.size());
-  for (std::size_t k = 0; k < spectrum.size(); ++k) {
-    const double bin = static_cast<double>(k <= a.size() / 2 ? k : a.size() - k);
-    const double omega = 2.0 * M_PI * rate * bin / n;
-    spectrum[k] = omega >= lo && omega <= hi ? -spectrum[k] / (omega * omega) : 0.0;
+OfflineSmoother offline_smoother(const std::vector<double>& a, double rate, double omega_p, const OfflineSmootherOptions& o) {
+  const std::size_t n = a.size();
+  if (n < 8 * 256) throw std::invalid_argument("offline smoother: the record is too short (under 2048 samples)");
+  if (!(omega_p > 0.0) || !(o.sigma2 > 0.0)) throw std::invalid_argument("offline smoother: ωp and σn² must be > 0");
+  OfflineSmoother r;
+  r.band_low_rad_s = o.band_low_fraction * omega_p;
+  const double period_samples = 2.0 * M_PI / omega_p * rate;
+  const auto edge = static_cast<std::size_t>(o.edge_periods * period_samples);
+  if (2 * edge >= n) throw std::invalid_argument("offline smoother: the record is shorter than its two edge zones");
+  r.valid_begin = edge, r.valid_end = n - edge;
+  double mean = 0.0;
+  for (double x : a) mean += x / static_cast<double>(n);
+  // Φ_aa: the Hann-tapered whole-record periodogram (its leakage falls 18 dB an octave, so the
+  // sea's peak does not lift the floor on its flanks, as a short segment's would), averaged
+  // over ±smoothing_fraction·ωp (Daniell), two-sided in σn²'s units.
+  std::vector<double> tapered(n);
+  double taper_power = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double w = 0.5 - 0.5 * std::cos(2.0 * M_PI * double(k) / double(n));
+    tapered[k] = w * (a[k] - mean);
+    taper_power += w * w;
   }
-  return fft::inverse_real(spectrum);
+  const fft::Spectrum raw = fft::forward(tapered);
+  const double bin_rad_s = 2.0 * M_PI * rate / double(n);
+  const auto half = static_cast<std::size_t>(std::max(1.0, std::round(o.smoothing_fraction * omega_p / bin_rad_s)));
+  r.smoothing_bins = half;
+  std::vector<double> cumulative(n / 2 + 2, 0.0);  // running sums for the moving average
+  for (std::size_t k = 0; k <= n / 2; ++k) cumulative[k + 1] = cumulative[k] + std::norm(raw[k]) / (taper_power * rate);
+  auto density = [&](double omega) {
+    const auto centre = static_cast<std::size_t>(std::llround(omega / bin_rad_s));
+    const std::size_t lo = centre > half ? centre - half : 1, hi = std::min(centre + half, n / 2);
+    return lo > hi ? 0.0 : (cumulative[hi + 1] - cumulative[lo]) / double(hi + 1 - lo);
+  };
+  // The record with raised-cosine ramps of ramp_periods at its ends, zero-padded to twice its
+  // length: the periodic transform sees no jump, whose ringing at the band's low edge would
+  // otherwise reach hundreds of seconds in (7 mm there on constant-bias, 2 mm with the ramps).
+  const double ramp = o.ramp_periods * period_samples;
+  std::vector<double> padded(2 * n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double from_end = std::min(double(k), double(n - 1 - k));
+    padded[k] = (from_end < ramp ? 0.5 - 0.5 * std::cos(M_PI * from_end / ramp) : 1.0) * (a[k] - mean);
+  }
+  fft::Spectrum spectrum = fft::forward(padded);
+  for (std::size_t k = 0; k < spectrum.size(); ++k) {
+    const double bin = static_cast<double>(k <= n ? k : 2 * n - k);
+    const double omega = 2.0 * M_PI * rate * bin / static_cast<double>(2 * n);
+    double gain = 0.0;
+    if (omega >= r.band_low_rad_s) {
+      const double d = density(omega);
+      if (d > o.noise_margin * o.sigma2) gain = (1.0 - o.sigma2 / d) / (omega * omega);
+    }
+    spectrum[k] *= -gain;
+  }
+  std::vector<double> heave = fft::inverse_real(spectrum);
+  heave.resize(n);
+  r.heave_m = std::move(heave);
+  return r;
 }
 
 double rms_difference(const std::vector<double>& estimate, const std::vector<double>& reference, std::size_t begin,

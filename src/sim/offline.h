@@ -1,17 +1,36 @@
 #pragma once
-// A non-causal yardstick for replayed records: the heave a zero-phase double integration
-// of the whole record gives, X(ω) = −A(ω)/ω² inside [lo, hi] and 0 outside (FFT of the
-// whole record). It has no phase error and unit gain in the band, so its error against a
-// recorded reference measures how far sensor and reference disagree. Not a lower bound:
-// a filter whose gain happens to offset a sensor's scale error can come below it.
+// Whole-record (non-causal) tools for simulated and replayed records.
+#include <cstddef>
 #include <vector>
 
 #include "limit/wiener.h"
 
 namespace heavekit::sim {
 
-std::vector<double> zero_phase_heave(const std::vector<double>& acceleration_m_s2, double sample_rate_hz, double omega_lo_rad_s,
-                                     double omega_hi_rad_s);
+// The offline smoother: the two-sided Wiener estimate of the heave from a whole record,
+// designed from the record's own acceleration spectrum and σn² (core/units.h: Snn = σn²):
+//   P̂(ω) = −A(ω)/ω² · (1 − σn²/Φ_aa(ω))⁺   for ω ≥ band_low_fraction · ωp, else 0,
+// Φ_aa the record's tapered periodogram averaged over ±3 % of ωp. DC and the band below
+// are rejected: a bias has no effect. Within edge_periods of either end the estimate has one
+// side only (and the ramps that keep the transform from wrapping): valid_begin/valid_end
+// bound the interior it is scored on. Its error there is the non-causal limit's
+// (limit/wiener.h) had Φ_aa been exact: 1.1-1.3× it on the simulated seas (docs/delayed_heave.md).
+struct OfflineSmootherOptions {
+  double sigma2 = 1e-4;              // [(m/s²)²·s]
+  double band_low_fraction = 0.35;   // of ωp: below, drift and bias walk, not heave
+  double smoothing_fraction = 0.03;  // the periodogram's averaging half-width, of ωp
+  double noise_margin = 1.0;         // heave only where Φ_aa exceeds this × σn²
+  double ramp_periods = 2.0;         // the raised-cosine ramps at the record's ends
+  double edge_periods = 8.0;         // the edge zones left out of valid_begin … valid_end
+};
+struct OfflineSmoother {
+  std::vector<double> heave_m;
+  double band_low_rad_s = 0.0;
+  std::size_t smoothing_bins = 0;
+  std::size_t valid_begin = 0, valid_end = 0;  // samples
+};
+OfflineSmoother offline_smoother(const std::vector<double>& acceleration_m_s2, double sample_rate_hz, double omega_p_rad_s,
+                                 const OfflineSmootherOptions& options);
 
 // The peak of the heave spectrum |A(ω)|²/ω⁴ of a record above omega_min_rad_s (its whole
 // periodogram up to 2^20 samples, averaged Hann segments of that length beyond).

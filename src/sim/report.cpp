@@ -182,10 +182,18 @@ std::string report_text(const nlohmann::json& r) {
     }
   }
   for (const std::string& name : reported_names()) {
-    if (r.at("filters").contains(name) && r["filters"][name].contains("offline_yardstick_rms_m"))
-      out << "offline zero-phase integration (non-causal yardstick) over " << name << "'s window: rms "
-          << num(r["filters"][name]["offline_yardstick_rms_m"], "%.4f") << " m; " << name << " at "
-          << num(r["filters"][name]["rms_pct_of_offline_yardstick"], "%.0f") << " % of it\n";
+    if (r.at("filters").contains(name) && r["filters"][name].contains("offline_smoother_rms_m"))
+      out << "offline smoother (non-causal Wiener, the record's own spectrum) over " << name << "'s window: rms "
+          << num(r["filters"][name]["offline_smoother_rms_m"], "%.4f") << " m; " << name << " at "
+          << num(r["filters"][name]["rms_pct_of_offline_smoother"], "%.0f") << " % of it\n";
+  }
+  if (r.contains("offline_smoother") && r["offline_smoother"].contains("rms_m")) {
+    out << "offline smoother over " << num(r["offline_smoother"]["scored_s"][0], "%.0f") << "-" << num(r["offline_smoother"]["scored_s"][1], "%.0f") << " s (its ends, one-sided, left out): rms " << num(r["offline_smoother"]["rms_m"], "%.4f") << " m, max "
+        << num(r["offline_smoother"]["max_m"], "%.4f") << " m";
+    if (r["offline_smoother"].contains("rms_over_noncausal_limit"))
+      out << ", " << num(r["offline_smoother"]["rms_over_noncausal_limit"], "%.2f") << "x the non-causal limit "
+          << num(r["causal_limit"]["noncausal_rms_m"], "%.4f") << " m";
+    out << "\n";
   }
   if (r.contains("causal_limit")) {
     out << "causal limit (Wiener-Kolmogorov; " << r["causal_limit"]["sea"].get<std::string>() << ", its σn², a constant bias): "
@@ -235,7 +243,7 @@ std::string report_text(const nlohmann::json& r) {
 }
 
 std::string time_series_csv(const std::vector<FilterRun>& runs, const std::vector<double>& reference, double rate,
-                            std::size_t every) {
+                            std::size_t every, const std::vector<double>* offline) {
   std::ostringstream out;
   out.precision(9);
   out << "time_s,reference_m";
@@ -244,6 +252,7 @@ std::string time_series_csv(const std::vector<FilterRun>& runs, const std::vecto
     out << "," << n << "_heave_m," << n << "_omega_p_rad_s," << n << "_amplitude_m," << n << "_omega_c_rad_s," << n << "_status";
     for (const DelayedRun& d : r.delayed) out << "," << n << "_delayed_" << d.delay_s << "_heave_m";
   }
+  if (offline) out << ",offline_smoother_heave_m";
   out << "\n";
   for (std::size_t k = 0; k < reference.size(); k += every) {
     out << static_cast<double>(k) / rate << "," << reference[k];
@@ -255,6 +264,7 @@ std::string time_series_csv(const std::vector<FilterRun>& runs, const std::vecto
         if (!std::isnan(d.heave_m[k])) out << d.heave_m[k];
       }
     }
+    if (offline) out << "," << (k < offline->size() ? (*offline)[k] : NAN);
     out << "\n";
   }
   return out.str();

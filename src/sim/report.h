@@ -22,8 +22,9 @@ nlohmann::json paper_table1();
 std::string report_text(const nlohmann::json& report);
 
 // Time series for plotting: time, reference, then each filter's heave, ωp and Ap
-// estimates and status, every `every`-th sample.
+// estimates, status and delayed heaves, every `every`-th sample; and the offline
+// smoother's heave when given.
 std::string time_series_csv(const std::vector<FilterRun>& runs, const std::vector<double>& reference_m,
-                            double sample_rate_hz, std::size_t every);
+                            double sample_rate_hz, std::size_t every, const std::vector<double>* offline_heave_m = nullptr);
 
 }  // namespace heavekit::sim

@@ -2,7 +2,7 @@
 // choose the options (family, sample rate, σn², sample type); then each record of the
 // stream is an operation: a raw double (any bit pattern: NaN, Inf, denormals, huge), a
 // scaled 16-bit sample, a burst of one value, or a reset. After every step the output must
-// be finite and bounded, whatever came in.
+// be finite and bounded, whatever came in; so must the delayed output's, run beside it.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -11,6 +11,7 @@
 #include "../../tables/heave_higher_order.hpp"
 #include "../../tables/heave_tables.hpp"
 #include "heavekit/runtime/adaptive_heave_filter.h"
+#include "heavekit/runtime/delayed_heave.h"
 
 namespace {
 using namespace heavekit::runtime;
@@ -43,6 +44,10 @@ void exercise(Reader& in) {
   o.adapt = in.byte() % 4 != 0;
   static AdaptiveHeaveFilter<T, 256> filter(view, o);
   filter = AdaptiveHeaveFilter<T, 256>(view, o);
+  DelayedOptions<T> late;
+  late.delay_s = T(1 + in.byte() % 16);
+  static DelayedHeave<T, 64, 72> delayed(late);
+  delayed = DelayedHeave<T, 64, 72>(late);
   // Bounded: with |a − g| ≤ saturation (50 m/s²) the estimate cannot exceed the filter's L1
   // gain, a few times 1/ωc², times the input; the table's lowest cutoff is 0.0044 rad/s, and
   // the higher order's largest L1 gain is 2.0e4 s² (SciPy impulse responses of every table
@@ -51,6 +56,8 @@ void exercise(Reader& in) {
   const T bound = T(5e7);
   auto check = [&](const AdaptiveOutput<T>& out) {
     if (!std::isfinite(out.heave_m) || !std::isfinite(out.heave_rate_m_s) || std::fabs(out.heave_m) > bound) __builtin_trap();
+    const DelayedOutput<T> then = delayed.step(filter, out);
+    if (!std::isfinite(then.heave_m) || std::fabs(then.heave_m) > bound) __builtin_trap();
   };
   while (in.more()) {
     switch (in.byte() % 4) {
@@ -63,7 +70,7 @@ void exercise(Reader& in) {
         break;
       }
       default:
-        if (in.byte() == 0xff) filter.reset();
+        if (in.byte() == 0xff) filter.reset(), delayed.reset();
         break;
     }
   }

@@ -48,6 +48,7 @@
 #include <cstddef>
 
 #include "heavekit/runtime/adaptive_heave_filter.h"
+#include "heavekit/runtime/toeplitz.h"
 
 namespace heavekit::runtime {
 
@@ -320,7 +321,7 @@ class DelayedHeave {
       c_[k] -= c_[k + 1];
     }
     r_[0] *= 1.0 + 1e-9;  // a whisper of white noise: Levinson stays well posed on a noiseless record
-    if (!levinson(m - 1)) {
+    if (!levinson_solve(r_.data(), c_.data(), fw_.data(), x_.data(), m - 1)) {
       refused_ = true;
       return;
     }
@@ -331,35 +332,6 @@ class DelayedHeave {
     if (!taps_) next_estimate_ = decimated_ > future ? decimated_ - future : 0;
     taps_ = m, future_ = future, stride_ = stride;
     provisional_ = double(sea.spectrum_window_samples()) < double(o_.settle_window_fraction) * double(N);
-  }
-
-  // x = T⁻¹ c for the symmetric Toeplitz T with first column r_ (order n), forward vector in
-  // place. False when a pivot is not positive or the result is not finite.
-  bool levinson(std::size_t n) noexcept {
-    if (!(r_[0] > 0.0)) return false;
-    fw_[0] = 1.0 / r_[0];
-    x_[0] = c_[0] / r_[0];
-    for (std::size_t k = 1; k < n; ++k) {
-      double ef = 0.0, ex = 0.0;
-      for (std::size_t i = 0; i < k; ++i) {
-        ef += r_[k - i] * fw_[i];
-        ex += r_[k - i] * x_[i];
-      }
-      const double d = 1.0 - ef * ef;
-      if (!(d > 0.0)) return false;
-      fw_[k] = 0.0;
-      for (std::size_t i = 0; 2 * i <= k; ++i) {  // [f; 0] − ef [0; reversed f], in pairs
-        const double a = fw_[i], b = fw_[k - i];
-        fw_[i] = (a - ef * b) / d;
-        if (k - i != i) fw_[k - i] = (b - ef * a) / d;
-      }
-      x_[k] = 0.0;
-      const double gain = c_[k] - ex;
-      for (std::size_t i = 0; i <= k; ++i) x_[i] += gain * fw_[k - i];
-    }
-    for (std::size_t i = 0; i < n; ++i)
-      if (!std::isfinite(x_[i])) return false;
-    return true;
   }
 
   static constexpr std::size_t ring = MaxLag + 8, max_stride = 4, ahead = 2;

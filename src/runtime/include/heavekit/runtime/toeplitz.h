@@ -1,0 +1,39 @@
+#pragma once
+// Levinson's recursion: x = T⁻¹ y for the symmetric positive-definite Toeplitz matrix T with
+// first column r, order n, in O(n²) and no storage beyond the forward vector f (n values,
+// the caller's). Shared by the runtime's delayed output (delayed_heave.h) and the design
+// side's FIR Wiener check (limit/wiener.cpp). False, with x not meaningful, when a pivot is
+// not positive (T not positive definite, or rounding at the edge of it) or x is not finite.
+#include <cmath>
+#include <cstddef>
+
+namespace heavekit::runtime {
+
+inline bool levinson_solve(const double* r, const double* y, double* f, double* x, std::size_t n) noexcept {
+  if (n == 0 || !(r[0] > 0.0)) return false;
+  f[0] = 1.0 / r[0];
+  x[0] = y[0] / r[0];
+  for (std::size_t k = 1; k < n; ++k) {
+    double ef = 0.0, ex = 0.0;
+    for (std::size_t i = 0; i < k; ++i) {
+      ef += r[k - i] * f[i];
+      ex += r[k - i] * x[i];
+    }
+    const double d = 1.0 - ef * ef;
+    if (!(d > 0.0)) return false;
+    f[k] = 0.0;
+    for (std::size_t i = 0; 2 * i <= k; ++i) {  // [f; 0] − ef [0; reversed f], in place, in pairs
+      const double a = f[i], b = f[k - i];
+      f[i] = (a - ef * b) / d;
+      if (k - i != i) f[k - i] = (b - ef * a) / d;
+    }
+    x[k] = 0.0;
+    const double gain = y[k] - ex;
+    for (std::size_t i = 0; i <= k; ++i) x[i] += gain * f[k - i];
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(x[i])) return false;
+  return true;
+}
+
+}  // namespace heavekit::runtime
