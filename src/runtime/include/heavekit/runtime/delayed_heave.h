@@ -87,7 +87,7 @@ class DelayedHeave {
     taps_ = future_ = 0;
     stride_ = 1;
     offset_ = T(0);
-    refused_ = provisional_ = false;
+    refused_ = provisional_ = clamped_ = false;
     last_gap_ = last_step_ = -1;
     configured_ = false;
   }
@@ -135,7 +135,7 @@ class DelayedHeave {
     const long requested = std::fabs(wanted) < 1e15 ? std::lround(wanted) : -1;  // NaN too
     const long lo = long(4 * q_), hi = long((MaxLag + 2) * q_);
     delay_samples_ = requested < lo ? lo : (requested > hi ? hi : requested);
-    if (delay_samples_ != requested) refused_ = true;
+    clamped_ = refused_ = delay_samples_ != requested;
     lag_ = std::size_t(delay_samples_ / long(q_)) - ahead;  // the quartic needs p̂ two instants past the target
     configured_ = true;
   }
@@ -331,6 +331,7 @@ class DelayedHeave {
     kernel_[m - 1] = T(-x_[m - 2]);
     if (!taps_) next_estimate_ = decimated_ > future ? decimated_ - future : 0;
     taps_ = m, future_ = future, stride_ = stride;
+    refused_ = clamped_;  // a good design clears a refused one
     provisional_ = double(sea.spectrum_window_samples()) < double(o_.settle_window_fraction) * double(N);
   }
 
@@ -346,7 +347,7 @@ class DelayedHeave {
   static constexpr std::size_t mask = stream - 1;  // a power of two: no division per tap
 
   DelayedOptions<T> o_;
-  bool configured_ = false, refused_ = false, provisional_ = false;
+  bool configured_ = false, refused_ = false, provisional_ = false, clamped_ = false;  // clamped_: the delay
   std::size_t q_ = 25, lag_ = 1;
   T rate_ = T(100);
   long delay_samples_ = 100;
