@@ -167,3 +167,15 @@ TEST_CASE("delayed heave: a delay outside [1 s, the maximum] is clamped and says
   CHECK((fits.step(*filter, filter->step(9.80665)).status & runtime::heave_design_refused) == 0);
   CHECK(fits.delay_s() == Approx(4.5));
 }
+
+TEST_CASE("the offline smoother on a record shorter than its edge zones: no interior, and no error") {
+  std::vector<double> a(6000);  // 60 s at 100 Hz of a 10 s wave: 8 periods each side is 160 s
+  for (std::size_t k = 0; k < a.size(); ++k) a[k] = -0.4 * std::sin(0.63 * double(k) / 100.0);
+  sim::OfflineSmootherOptions o;
+  o.sigma2 = 1e-6;
+  const sim::OfflineSmoother s = sim::offline_smoother(a, 100.0, 0.63, o);
+  CHECK(s.heave_m.size() == a.size());
+  CHECK(s.valid_begin == s.valid_end);
+  for (double x : s.heave_m) REQUIRE(std::isfinite(x));
+  CHECK_THROWS_AS(sim::offline_smoother(std::vector<double>(3, 0.0), 100.0, 0.63, o), std::invalid_argument);
+}

@@ -123,7 +123,7 @@ void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const
     (void)name;
     if (!f["rms_m"].is_null()) f["rms_over_causal_limit"] = f["rms_m"].get<double>() / lim.causal_rms_m;
   }
-  if (report.contains("offline_smoother") && report["offline_smoother"].contains("rms_m"))
+  if (report.contains("offline_smoother") && report["offline_smoother"].value("rms_m", nlohmann::json()).is_number())
     report["offline_smoother"]["rms_over_noncausal_limit"] = report["offline_smoother"]["rms_m"].get<double>() / lim.noncausal_rms_m;
   // The delayed outputs against the delayed limit at their own D (the grid's, unchecked: the
   // causal check above vouches for the grid).
@@ -214,27 +214,26 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
   if (offline) {
     const std::vector<double>& heave = offline->heave_m;
     const std::size_t begin = offline->valid_begin, end = std::min({offline->valid_end, heave.size(), reference.size()});
-    auto rms = [&](std::size_t from, std::size_t to) {
-      return remove_reference_mean ? sim::rms_difference(heave, reference, from, to)
-                                   : sim::rms_over(heave, reference, rate, {from / rate, to / rate}, false);
+    auto errors = [&](std::size_t from, std::size_t to) {  // against the reference, its mean over the window removed for a record
+      return sim::error_stats(heave, reference, from, to, remove_reference_mean ? sim::reference_stats(reference, from, to).mean : 0.0, 0.0);
     };
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const auto settled = static_cast<std::size_t>(std::llround(scores[i].settling_time_s * rate));
       if (!scores[i].settled || std::max(settled, begin) >= end) continue;
-      const double smoother = rms(std::max(settled, begin), end);
+      const double smoother = errors(std::max(settled, begin), end).rms_m;
       nlohmann::json& f = report["filters"][runs[i].name()];
       f["offline_smoother_rms_m"] = smoother;
       f["rms_pct_of_offline_smoother"] = 100.0 * scores[i].rms_m / smoother;
     }
     if (cli.offline) {
-      double worst = 0.0, mean = 0.0;
-      if (remove_reference_mean)
-        for (std::size_t k = begin; k < end; ++k) mean += reference[k] / static_cast<double>(end - begin);
-      for (std::size_t k = begin; k < end; ++k) worst = std::max(worst, std::fabs(heave[k] - (reference[k] - mean)));
-      report["offline_smoother"]["rms_m"] = rms(begin, end);
-      report["offline_smoother"]["max_m"] = worst;
-      report["offline_smoother"]["rms_whole_record_m"] = rms(0, std::min(heave.size(), reference.size()));
-      report["offline_smoother"]["scored_s"] = {begin / rate, end / rate};
+      nlohmann::json& o = report["offline_smoother"];
+      o["rms_m"] = o["max_m"] = nullptr;  // a record too short for the smoother's edge zones has no interior
+      if (begin < end) {
+        const sim::ErrorStats interior = errors(begin, end);
+        o["rms_m"] = interior.rms_m, o["max_m"] = interior.max_m;
+      }
+      o["rms_whole_record_m"] = errors(0, std::min(heave.size(), reference.size())).rms_m;
+      o["scored_s"] = {begin / rate, end / rate};
     }
   }
   report["run"] = {{"mode", options.adaptive ? "adaptive" : "fixed"},

@@ -119,40 +119,6 @@ double best_lag_s(const std::vector<double>& est, const std::vector<double>& ref
   return (static_cast<double>(best) + offset) / rate;
 }
 
-// The reference over [begin, end): its mean and amplitude √2·std.
-struct ReferenceStats {
-  double mean = 0.0, amplitude_m = 0.0;
-};
-ReferenceStats reference_stats(const std::vector<double>& ref, std::size_t begin, std::size_t end) {
-  ReferenceStats r;
-  double square = 0.0;
-  for (std::size_t k = begin; k < end; ++k) r.mean += ref[k];
-  r.mean /= static_cast<double>(end - begin);
-  for (std::size_t k = begin; k < end; ++k) square += (ref[k] - r.mean) * (ref[k] - r.mean);
-  r.amplitude_m = std::sqrt(2.0 * square / static_cast<double>(end - begin));
-  return r;
-}
-
-// RMS and largest |est − (ref − ref_mean)| over [begin, end), and the share within `tolerance`.
-struct ErrorStats {
-  double rms_m = 0.0, max_m = 0.0, within_share = 0.0;
-};
-ErrorStats error_stats(const std::vector<double>& est, const std::vector<double>& ref, std::size_t begin, std::size_t end,
-                       double ref_mean, double tolerance) {
-  ErrorStats s;
-  double sum = 0.0;
-  std::size_t within = 0;
-  for (std::size_t k = begin; k < end; ++k) {
-    const double e = std::fabs(est[k] - (ref[k] - ref_mean));
-    sum += e * e;
-    s.max_m = std::max(s.max_m, e);
-    within += e <= tolerance;
-  }
-  s.rms_m = std::sqrt(sum / static_cast<double>(end - begin));
-  s.within_share = static_cast<double>(within) / static_cast<double>(end - begin);
-  return s;
-}
-
 }  // namespace
 
 std::vector<FilterRun> run_filters(const runtime::DesignTableView& table, const std::vector<double>& a, double rate,
@@ -172,6 +138,32 @@ std::vector<FilterRun> run_filters(const runtime::DesignTableView& table, const 
   for (Family f : o.spectral_families) run(f, true, false);
   if (o.higher_order) run(Family::pole_zero, false, true);
   return runs;
+}
+
+ReferenceStats reference_stats(const std::vector<double>& ref, std::size_t begin, std::size_t end) {
+  ReferenceStats r;
+  double square = 0.0;
+  for (std::size_t k = begin; k < end; ++k) r.mean += ref[k];
+  r.mean /= static_cast<double>(end - begin);
+  for (std::size_t k = begin; k < end; ++k) square += (ref[k] - r.mean) * (ref[k] - r.mean);
+  r.amplitude_m = std::sqrt(2.0 * square / static_cast<double>(end - begin));
+  return r;
+}
+
+ErrorStats error_stats(const std::vector<double>& est, const std::vector<double>& ref, std::size_t begin, std::size_t end,
+                       double ref_mean, double tolerance) {
+  ErrorStats s;
+  double sum = 0.0;
+  std::size_t within = 0;
+  for (std::size_t k = begin; k < end; ++k) {
+    const double e = std::fabs(est[k] - (ref[k] - ref_mean));
+    sum += e * e;
+    s.max_m = std::max(s.max_m, e);
+    within += e <= tolerance;
+  }
+  s.rms_m = std::sqrt(sum / static_cast<double>(end - begin));
+  s.within_share = static_cast<double>(within) / static_cast<double>(end - begin);
+  return s;
 }
 
 DelayedScore score_delayed(const DelayedRun& run, const std::vector<double>& ref, double rate, bool remove_reference_mean) {

@@ -68,6 +68,20 @@ struct Score {
   unsigned status_seen = 0;       // every status bit raised in the scored window
 };
 
+// The reference over [begin, end) (non-empty): its mean and amplitude √2·std.
+struct ReferenceStats {
+  double mean = 0.0, amplitude_m = 0.0;
+};
+ReferenceStats reference_stats(const std::vector<double>& reference_m, std::size_t begin, std::size_t end);
+
+// RMS and largest |estimate − (reference − reference_mean)| over [begin, end) (non-empty),
+// and the share within `tolerance_m`.
+struct ErrorStats {
+  double rms_m = 0.0, max_m = 0.0, within_share = 0.0;
+};
+ErrorStats error_stats(const std::vector<double>& estimate_m, const std::vector<double>& reference_m, std::size_t begin,
+                       std::size_t end, double reference_mean, double tolerance_m);
+
 // A delayed output's score, after its status last said settling: RMS and largest error, and
 // the share within max(2 cm, 2 % of the reference amplitude √2·std) (the delayed heave's
 // usual specification).

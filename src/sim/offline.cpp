@@ -44,13 +44,13 @@ double dominant_frequency(const std::vector<double>& a, double rate, double omeg
 
 OfflineSmoother offline_smoother(const std::vector<double>& a, double rate, double omega_p, const OfflineSmootherOptions& o) {
   const std::size_t n = a.size();
-  if (n < 8 * 256) throw std::invalid_argument("offline smoother: the record is too short (under 2048 samples)");
+  if (n < 4) throw std::invalid_argument("offline smoother: the record is too short (under 4 samples)");
   if (!(omega_p > 0.0) || !(o.sigma2 > 0.0)) throw std::invalid_argument("offline smoother: ωp and σn² must be > 0");
   OfflineSmoother r;
   r.band_low_rad_s = o.band_low_fraction * omega_p;
   const double period_samples = 2.0 * M_PI / omega_p * rate;
-  const auto edge = static_cast<std::size_t>(o.edge_periods * period_samples);
-  if (2 * edge >= n) throw std::invalid_argument("offline smoother: the record is shorter than its two edge zones");
+  // A record shorter than the two edge zones has no interior: valid_begin == valid_end.
+  const auto edge = std::min(static_cast<std::size_t>(o.edge_periods * period_samples), n / 2);
   r.valid_begin = edge, r.valid_end = n - edge;
   double mean = 0.0;
   for (double x : a) mean += x / static_cast<double>(n);

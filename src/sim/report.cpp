@@ -187,7 +187,7 @@ std::string report_text(const nlohmann::json& r) {
           << num(r["filters"][name]["offline_smoother_rms_m"], "%.4f") << " m; " << name << " at "
           << num(r["filters"][name]["rms_pct_of_offline_smoother"], "%.0f") << " % of it\n";
   }
-  if (r.contains("offline_smoother") && r["offline_smoother"].contains("rms_m")) {
+  if (r.contains("offline_smoother") && r["offline_smoother"].contains("scored_s")) {
     out << "offline smoother over " << num(r["offline_smoother"]["scored_s"][0], "%.0f") << "-" << num(r["offline_smoother"]["scored_s"][1], "%.0f") << " s (its ends, one-sided, left out): rms " << num(r["offline_smoother"]["rms_m"], "%.4f") << " m, max "
         << num(r["offline_smoother"]["max_m"], "%.4f") << " m";
     if (r["offline_smoother"].contains("rms_over_noncausal_limit"))

@@ -227,8 +227,6 @@ class AdaptiveHeaveFilter {
   T correction_sd_m() const noexcept { return corrector_.correction_sd_m(); }
   // The input sample, counted from the start, at which the last detected bias step happened.
   T last_bias_step_sample() const noexcept { return last_bias_step_sample_; }
-  // Samples since the start (or since the last-resort restart).
-  std::size_t samples_since_start() const noexcept { return samples_since_start_; }
   const SeaStateEstimator<T, N>& sea_state_estimator() const noexcept { return estimator_; }
   const AdaptiveOptions<T>& options() const noexcept { return o_; }
   T omega_p_rad_s() const noexcept { return estimator_.omega_p_rad_s(); }

@@ -123,7 +123,6 @@ class DelayedHeave {
 
   T delay_s() const noexcept { return T(delay_samples_) / rate_; }
   std::size_t taps() const noexcept { return taps_; }
-  std::size_t future_taps() const noexcept { return future_; }
 
  private:
   enum : unsigned char { slot_settling = 1, slot_gap = 2, slot_step = 4 };
