@@ -14,3 +14,7 @@ add_executable(heavekit
   heavekit/filter_options.cpp
 )
 target_link_libraries(heavekit PRIVATE heavekit_design CLI11::CLI11 nlohmann_json::nlohmann_json heavekit_warnings)
+
+# The records and comparisons of `make embedded` (scripts/embedded.sh).
+add_executable(heavekit_record embedded/record_tool.cpp)
+target_link_libraries(heavekit_record PRIVATE heavekit_design CLI11::CLI11 heavekit_warnings)

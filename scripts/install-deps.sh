@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages heavekit builds with, only those missing. With the argument
 # `notebooks`: those the notebooks run with (Debian's Jupyter, NumPy, SciPy, Matplotlib);
-# with `fuzz`: clang and its libFuzzer runtime.
+# with `fuzz`: clang and its libFuzzer runtime; with `embedded`: the Cortex-M cross toolchain
+# and QEMU.
 # Non-interactive; uses sudo only when not root. Safe to run repeatedly.
 set -euo pipefail
 packages=(
@@ -12,6 +13,7 @@ packages=(
 case "${1:-}" in
   notebooks) packages=(jupyter-nbconvert python3-ipykernel python3-matplotlib python3-numpy python3-scipy) ;;
   fuzz) packages+=(clang libclang-rt-14-dev) ;;
+  embedded) packages=(gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi qemu-system-arm) ;;
 esac
 missing=()
 for p in "${packages[@]}"; do

@@ -26,6 +26,15 @@ inline constexpr double bias_step_m_s2 = 0.029399999999999999;
 inline constexpr double bias_step_window_s = 0.0;
 inline constexpr double drift_m2_s5 = 6.4919999999999999e-10;
 
+// What this header carries (the configuration's output section): families left out are
+// refused at look-up with family_unavailable (heavekit/runtime/design_table.h).
+inline constexpr bool has_standard = true;
+inline constexpr bool has_lead_lag = true;
+inline constexpr bool has_zero_displacement = true;
+inline constexpr bool has_pole_zero = true;
+inline constexpr bool has_spectral = true;
+inline constexpr bool float_constants = false;
+
 // dominant heave frequency ωp [rad/s]
 inline constexpr std::array<double, 12> omega_p_rad_s{
     0.25, 0.30336494736210207, 0.36812116515204391, 0.44670023155690192,
@@ -22329,6 +22338,11 @@ struct Table {
   static constexpr auto amplitude_log_spacing = tables::amplitude_log_spacing;
   static constexpr auto sigma2_log_spacing = tables::sigma2_log_spacing;
   static constexpr auto zeta = tables::zeta;
+  static constexpr auto has_standard = tables::has_standard;
+  static constexpr auto has_lead_lag = tables::has_lead_lag;
+  static constexpr auto has_zero_displacement = tables::has_zero_displacement;
+  static constexpr auto has_pole_zero = tables::has_pole_zero;
+  static constexpr auto has_spectral = tables::has_spectral;
   static constexpr const auto& omega_p_rad_s = tables::omega_p_rad_s;
   static constexpr const auto& amplitude_m = tables::amplitude_m;
   static constexpr const auto& sigma2_m2_s3 = tables::sigma2_m2_s3;

@@ -179,3 +179,44 @@ TEST_CASE("the offline smoother on a record shorter than its edge zones: no inte
   for (double x : s.heave_m) REQUIRE(std::isfinite(x));
   CHECK_THROWS_AS(sim::offline_smoother(std::vector<double>(3, 0.0), 100.0, 0.63, o), std::invalid_argument);
 }
+
+// A controller spreads the kernel's design over samples (design_units_per_step, the C
+// interface's default 1): no sample holds a whole design, the old kernel serves until the new
+// one is done. The heave is the same but for the seconds each new kernel comes later.
+TEST_CASE("delayed heave: a design spread over samples gives the heave of a design done at once") {
+  sim::Scenario s = sim::scenario("realistic-mems");
+  s.duration_s = 1200.0;
+  const sim::Trial trial = sim::run_trial(s);
+  const codegen::LoadedDesignTables tables = default_tables();
+  auto run = [&](std::size_t units, std::size_t& steps_designing) {
+    runtime::AdaptiveOptions<float> ao;
+    ao.sigma2 = float(s.imu.sigma2_m2_s3);
+    auto filter = std::make_unique<runtime::AdaptiveHeaveFilter<float>>(tables.view(), ao);
+    runtime::DelayedOptions<float> o;
+    o.delay_s = 30.0f;
+    o.design_units_per_step = units;
+    auto delayed = std::make_unique<runtime::DelayedHeave<float, 384, 128>>(o);
+    std::vector<double> out;
+    steps_designing = 0;
+    for (double x : trial.accelerometer_m_s2) {
+      out.push_back(double(delayed->step(*filter, filter->step(float(x))).heave_m));
+      steps_designing += delayed->designing();
+    }
+    return out;
+  };
+  std::size_t at_once = 0, spread = 0;
+  const auto a = run(0, at_once), b = run(1, spread);
+  const std::size_t delay = std::size_t(30 * s.sample_rate_hz), begin = std::size_t(600 * s.sample_rate_hz);
+  double e_a = 0.0, e_b = 0.0;
+  std::size_t n = 0;
+  for (std::size_t k = begin; k + delay < trial.truth.heave_m.size(); ++k, ++n) {
+    e_a += std::pow(a[k + delay] - trial.truth.heave_m[k], 2);
+    e_b += std::pow(b[k + delay] - trial.truth.heave_m[k], 2);
+  }
+  e_a = std::sqrt(e_a / double(n)), e_b = std::sqrt(e_b / double(n));
+  INFO("delayed RMS error at once " << e_a << " m, spread " << e_b << " m; steps spent designing " << spread);
+  CHECK(at_once == 0);                       // done within the step that asked for it
+  CHECK(spread > 500 * 8);                   // at least eight designs of ~640 units each
+  CHECK(spread < trial.accelerometer_m_s2.size() / 10);
+  CHECK(std::fabs(e_b / e_a - 1.0) < 0.05);  // the same heave, within 5 %
+}

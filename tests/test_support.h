@@ -21,14 +21,14 @@ struct CommandResult {
   std::string err;  // stderr
 };
 
-// Runs `heavekit <args>` through the shell (args verbatim), from `cwd` when given.
-inline CommandResult run_cli(const std::string& args, const std::string& cwd = "") {
+// Runs `command` through the shell (verbatim), from `cwd` when given.
+inline CommandResult run_command(const std::string& command, const std::string& cwd = "") {
   char err_template[] = "/tmp/heavekit_cli_stderr_XXXXXX";
   const int fd = ::mkstemp(err_template);
   if (fd >= 0) ::close(fd);
   const std::string err_file = err_template;
   const std::string cmd =
-      (cwd.empty() ? "" : "cd '" + cwd + "' && ") + std::string(HEAVEKIT_BINARY) + " " + args + " 2>" + err_file;
+      (cwd.empty() ? "" : "cd '" + cwd + "' && ") + command + " 2>" + err_file;
   CommandResult r;
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (!pipe) return r;
@@ -43,6 +43,11 @@ inline CommandResult run_cli(const std::string& args, const std::string& cwd = "
   }
   std::remove(err_file.c_str());
   return r;
+}
+
+// Runs `heavekit <args>` through the shell (args verbatim), from `cwd` when given.
+inline CommandResult run_cli(const std::string& args, const std::string& cwd = "") {
+  return run_command(std::string(HEAVEKIT_BINARY) + " " + args, cwd);
 }
 
 }  // namespace heavekit::test

@@ -9,7 +9,7 @@ runtime::DesignTableView LoadedTables::view() const {
   runtime::DesignTableView v;
   for (int k = 0; k < 3; ++k) v.grid.axes[k] = {axes[k].data(), axes[k].size(), log_spacing[k]};
   v.zeta = zeta;
-  const double** targets[10] = {&v.standard_omega_c_rad_s, &v.lead_lag_omega_c_rad_s, &v.lead_lag_v,
+  runtime::ColumnView* targets[10] = {&v.standard_omega_c_rad_s, &v.lead_lag_omega_c_rad_s, &v.lead_lag_v,
                                 &v.lead_lag_w_rad_s, &v.zero_displacement_omega_c_rad_s, &v.zero_displacement_a_rad_s,
                                 &v.pole_zero_omega_c_rad_s, &v.pole_zero_gain, &v.pole_zero_zero_rad_s,
                                 &v.pole_zero_pole_rad_s};

@@ -12,6 +12,8 @@
 namespace heavekit::codegen {
 namespace {
 
+using sweep::OutputNames;
+
 template <class F>
 std::vector<double> column(const sweep::SweepResult& r, F get) {
   std::vector<double> out;
@@ -53,48 +55,65 @@ std::string table_header(const sweep::SweepConfig& c, const sweep::SweepResult& 
   out << "inline constexpr double bias_step_m_s2 = " << exact(sensor.bias_step_m_s2) << ";\n";
   out << "inline constexpr double bias_step_window_s = " << exact(sensor.bias_step_window_s) << ";\n";
   out << "inline constexpr double drift_m2_s5 = " << exact(sensor.intensity_m2_s5()) << ";\n\n";
-  array(out, "omega_p_rad_s", c.omega_p.values(), "dominant heave frequency ωp [rad/s]");
-  array(out, "amplitude_m", c.amplitude.values(), "heave amplitude Ap [m]");
-  array(out, "sigma2_m2_s3", c.sigma2.values(), "accelerometer noise density σn² [(m/s²)²·s]");
-  auto col = [&](auto member) { return column(r, member); };
-  array(out, "standard_omega_c_rad_s", col([](const design::PointDesign& p) { return p.standard.omega_c_rad_s; }), "standard H, cutoff by (12), (12') with drift");
-  array(out, "lead_lag_omega_c_rad_s", col([](const design::PointDesign& p) { return p.lead_lag.omega_c_rad_s; }), "lead-lag Hll, cutoff by (22), (22') with drift");
-  array(out, "lead_lag_v", col([](const design::PointDesign& p) { return p.lead_lag.v; }), "lead-lag v by (19)");
-  array(out, "lead_lag_w_rad_s", col([](const design::PointDesign& p) { return p.lead_lag.w_rad_s; }), "lead-lag w by (20) [rad/s]");
-  array(out, "zero_displacement_omega_c_rad_s", col([](const design::PointDesign& p) { return p.zero_displacement.omega_c_rad_s; }), "zero displacement Hzd, cutoff by (29), (29') with drift");
-  array(out, "zero_displacement_a_rad_s", col([](const design::PointDesign& p) { return p.zero_displacement.a_rad_s; }), "zero displacement a by (25) [rad/s]");
-  array(out, "pole_zero_omega_c_rad_s", col([](const design::PointDesign& p) { return p.pole_zero.omega_c_rad_s; }), "pole-zero Hpz (30), minimizing (31): cutoff");
-  array(out, "pole_zero_gain", col([](const design::PointDesign& p) { return p.pole_zero.gain; }), "pole-zero gain K");
-  array(out, "pole_zero_zero_rad_s", col([](const design::PointDesign& p) { return p.pole_zero.zero_rad_s; }), "pole-zero zero z [rad/s]");
-  array(out, "pole_zero_pole_rad_s", col([](const design::PointDesign& p) { return p.pole_zero.pole_rad_s; }), "pole-zero pole p [rad/s]");
-  array(out, "spectral_standard_omega_c_rad_s", col([](const design::PointDesign& p) { return p.spectral_standard.omega_c_rad_s; }), "spectral variants (spectral_cost.h), JONSWAP γ of lead_lag.jonswap_gamma: standard cutoff");
-  array(out, "spectral_lead_lag_omega_c_rad_s", col([](const design::PointDesign& p) { return p.spectral_lead_lag.omega_c_rad_s; }), "spectral lead-lag cutoff");
-  array(out, "spectral_lead_lag_v", col([](const design::PointDesign& p) { return p.spectral_lead_lag.v; }), "spectral lead-lag v by (19)");
-  array(out, "spectral_lead_lag_w_rad_s", col([](const design::PointDesign& p) { return p.spectral_lead_lag.w_rad_s; }), "spectral lead-lag w by (20) [rad/s]");
-  array(out, "spectral_zero_displacement_omega_c_rad_s", col([](const design::PointDesign& p) { return p.spectral_zero_displacement.omega_c_rad_s; }), "spectral zero-displacement cutoff");
-  array(out, "spectral_zero_displacement_a_rad_s", col([](const design::PointDesign& p) { return p.spectral_zero_displacement.a_rad_s; }), "spectral zero-displacement a by (25) [rad/s]");
-  array(out, "spectral_pole_zero_omega_c_rad_s", col([](const design::PointDesign& p) { return p.spectral_pole_zero.omega_c_rad_s; }), "spectral pole-zero: cutoff");
-  array(out, "spectral_pole_zero_gain", col([](const design::PointDesign& p) { return p.spectral_pole_zero.gain; }), "spectral pole-zero gain K");
-  array(out, "spectral_pole_zero_zero_rad_s", col([](const design::PointDesign& p) { return p.spectral_pole_zero.zero_rad_s; }), "spectral pole-zero zero z [rad/s]");
-  array(out, "spectral_pole_zero_pole_rad_s", col([](const design::PointDesign& p) { return p.spectral_pole_zero.pole_rad_s; }), "spectral pole-zero pole p [rad/s]");
-  for (auto [name, pick] : {std::pair{"standard_J", &design::PointDesign::standard}, {"lead_lag_J", &design::PointDesign::lead_lag},
-                            {"zero_displacement_J", &design::PointDesign::zero_displacement}, {"pole_zero_J", &design::PointDesign::pole_zero}}) {
-    std::vector<double> values;
-    for (const auto& p : r.points) values.push_back((p.design.*pick).J);
-    array(out, name, values, "cost (31) of this design [m²]");
+  const OutputNames& o = c.output;
+  const bool fp32 = o.float_constants;
+  out << "// What this header carries (the configuration's output section): families left out are\n"
+         "// refused at look-up with family_unavailable (heavekit/runtime/design_table.h).\n";
+  for (auto [name, on] : {std::pair{"has_standard", o.standard}, {"has_lead_lag", o.lead_lag},
+                          {"has_zero_displacement", o.zero_displacement}, {"has_pole_zero", o.pole_zero},
+                          {"has_spectral", o.spectral}})
+    out << "inline constexpr bool " << name << " = " << (on ? "true" : "false") << ";\n";
+  out << "inline constexpr bool float_constants = " << (fp32 ? "true" : "false") << ";\n\n";
+  array(out, "omega_p_rad_s", c.omega_p.values(), "dominant heave frequency ωp [rad/s]", fp32);
+  array(out, "amplitude_m", c.amplitude.values(), "heave amplitude Ap [m]", fp32);
+  array(out, "sigma2_m2_s3", c.sigma2.values(), "accelerometer noise density σn² [(m/s²)²·s]", fp32);
+  std::vector<std::string> members{"omega_p_rad_s", "amplitude_m", "sigma2_m2_s3"};
+  using Get = double (*)(const design::PointDesign&);
+  struct Column {
+    const char* name;
+    bool family_on;
+    bool spectral;
+    Get get;
+    const char* comment;
+  };
+  using P = design::PointDesign;
+  const Column columns[] = {
+      {"standard_omega_c_rad_s", o.standard, false, [](const P& p) { return p.standard.omega_c_rad_s; }, "standard H, cutoff by (12), (12') with drift"},
+      {"lead_lag_omega_c_rad_s", o.lead_lag, false, [](const P& p) { return p.lead_lag.omega_c_rad_s; }, "lead-lag Hll, cutoff by (22), (22') with drift"},
+      {"lead_lag_v", o.lead_lag, false, [](const P& p) { return p.lead_lag.v; }, "lead-lag v by (19)"},
+      {"lead_lag_w_rad_s", o.lead_lag, false, [](const P& p) { return p.lead_lag.w_rad_s; }, "lead-lag w by (20) [rad/s]"},
+      {"zero_displacement_omega_c_rad_s", o.zero_displacement, false, [](const P& p) { return p.zero_displacement.omega_c_rad_s; }, "zero displacement Hzd, cutoff by (29), (29') with drift"},
+      {"zero_displacement_a_rad_s", o.zero_displacement, false, [](const P& p) { return p.zero_displacement.a_rad_s; }, "zero displacement a by (25) [rad/s]"},
+      {"pole_zero_omega_c_rad_s", o.pole_zero, false, [](const P& p) { return p.pole_zero.omega_c_rad_s; }, "pole-zero Hpz (30), minimizing (31): cutoff"},
+      {"pole_zero_gain", o.pole_zero, false, [](const P& p) { return p.pole_zero.gain; }, "pole-zero gain K"},
+      {"pole_zero_zero_rad_s", o.pole_zero, false, [](const P& p) { return p.pole_zero.zero_rad_s; }, "pole-zero zero z [rad/s]"},
+      {"pole_zero_pole_rad_s", o.pole_zero, false, [](const P& p) { return p.pole_zero.pole_rad_s; }, "pole-zero pole p [rad/s]"},
+      {"spectral_standard_omega_c_rad_s", o.standard, true, [](const P& p) { return p.spectral_standard.omega_c_rad_s; }, "spectral variants (spectral_cost.h), JONSWAP γ of lead_lag.jonswap_gamma: standard cutoff"},
+      {"spectral_lead_lag_omega_c_rad_s", o.lead_lag, true, [](const P& p) { return p.spectral_lead_lag.omega_c_rad_s; }, "spectral lead-lag cutoff"},
+      {"spectral_lead_lag_v", o.lead_lag, true, [](const P& p) { return p.spectral_lead_lag.v; }, "spectral lead-lag v by (19)"},
+      {"spectral_lead_lag_w_rad_s", o.lead_lag, true, [](const P& p) { return p.spectral_lead_lag.w_rad_s; }, "spectral lead-lag w by (20) [rad/s]"},
+      {"spectral_zero_displacement_omega_c_rad_s", o.zero_displacement, true, [](const P& p) { return p.spectral_zero_displacement.omega_c_rad_s; }, "spectral zero-displacement cutoff"},
+      {"spectral_zero_displacement_a_rad_s", o.zero_displacement, true, [](const P& p) { return p.spectral_zero_displacement.a_rad_s; }, "spectral zero-displacement a by (25) [rad/s]"},
+      {"spectral_pole_zero_omega_c_rad_s", o.pole_zero, true, [](const P& p) { return p.spectral_pole_zero.omega_c_rad_s; }, "spectral pole-zero: cutoff"},
+      {"spectral_pole_zero_gain", o.pole_zero, true, [](const P& p) { return p.spectral_pole_zero.gain; }, "spectral pole-zero gain K"},
+      {"spectral_pole_zero_zero_rad_s", o.pole_zero, true, [](const P& p) { return p.spectral_pole_zero.zero_rad_s; }, "spectral pole-zero zero z [rad/s]"},
+      {"spectral_pole_zero_pole_rad_s", o.pole_zero, true, [](const P& p) { return p.spectral_pole_zero.pole_rad_s; }, "spectral pole-zero pole p [rad/s]"},
+      {"standard_J", o.standard, false, [](const P& p) { return p.standard.J; }, "cost (31) of this design [m²]"},
+      {"lead_lag_J", o.lead_lag, false, [](const P& p) { return p.lead_lag.J; }, "cost (31) of this design [m²]"},
+      {"zero_displacement_J", o.zero_displacement, false, [](const P& p) { return p.zero_displacement.J; }, "cost (31) of this design [m²]"},
+      {"pole_zero_J", o.pole_zero, false, [](const P& p) { return p.pole_zero.J; }, "cost (31) of this design [m²]"},
+  };
+  for (const Column& col : columns) {
+    if (!col.family_on || (col.spectral && !o.spectral)) continue;
+    array(out, col.name, column(r, col.get), col.comment, fp32);
+    members.push_back(col.name);
   }
   out << "// Everything above as one type, for heavekit::runtime::lookup_design<heavekit::tables::Table>.\n";
   out << "struct Table {\n";
-  for (const char* n : {"omega_p_log_spacing", "amplitude_log_spacing", "sigma2_log_spacing", "zeta"})
+  for (const char* n : {"omega_p_log_spacing", "amplitude_log_spacing", "sigma2_log_spacing", "zeta", "has_standard",
+                        "has_lead_lag", "has_zero_displacement", "has_pole_zero", "has_spectral"})
     out << "  static constexpr auto " << n << " = tables::" << n << ";\n";
-  for (const char* n : {"omega_p_rad_s", "amplitude_m", "sigma2_m2_s3", "standard_omega_c_rad_s", "lead_lag_omega_c_rad_s",
-                        "lead_lag_v", "lead_lag_w_rad_s", "zero_displacement_omega_c_rad_s", "zero_displacement_a_rad_s",
-                        "pole_zero_omega_c_rad_s", "pole_zero_gain", "pole_zero_zero_rad_s", "pole_zero_pole_rad_s",
-                        "spectral_standard_omega_c_rad_s", "spectral_lead_lag_omega_c_rad_s", "spectral_lead_lag_v",
-                        "spectral_lead_lag_w_rad_s", "spectral_zero_displacement_omega_c_rad_s", "spectral_zero_displacement_a_rad_s",
-                        "spectral_pole_zero_omega_c_rad_s", "spectral_pole_zero_gain", "spectral_pole_zero_zero_rad_s",
-                        "spectral_pole_zero_pole_rad_s", "standard_J", "lead_lag_J", "zero_displacement_J", "pole_zero_J"})
-    out << "  static constexpr const auto& " << n << " = tables::" << n << ";\n";
+  for (const std::string& n : members) out << "  static constexpr const auto& " << n << " = tables::" << n << ";\n";
   out << "};\n\n";
   out << "}  // namespace heavekit::tables\n";
   return out.str();

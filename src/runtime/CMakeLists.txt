@@ -14,6 +14,9 @@ set_target_properties(heavekit_runtime PROPERTIES EXPORT_NAME runtime)
 
 include(GNUInstallDirs)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The C interface: its header, and the one source a C firmware compiles with its own tables.
+install(FILES c/heavekit_runtime.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES c/heavekit_runtime.cpp DESTINATION ${CMAKE_INSTALL_DATADIR}/heavekit_runtime)
 install(TARGETS heavekit_runtime EXPORT heavekit_runtime_targets)
 install(EXPORT heavekit_runtime_targets NAMESPACE heavekit:: FILE heavekit_runtimeConfig.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/heavekit_runtime)

@@ -168,9 +168,35 @@ SweepConfig parse_config(const std::string& text, const std::string& source_name
   }
   if (j.contains("output")) {
     const json& k = j["output"];
-    only_keys(k, "output", {"header", "json"});
+    only_keys(k, "output", {"header", "json", "families", "spectral", "precision", "comment"});
     file_name(k, "output", "header", c.output.header);
     file_name(k, "output", "json", c.output.json);
+    if (k.contains("families")) {
+      const json& f = k["families"];
+      if (!f.is_array() || f.empty()) fail("output.families", "must be a non-empty array of family names, got " + f.dump());
+      OutputNames& o = c.output;
+      o.standard = o.lead_lag = o.zero_displacement = o.pole_zero = false;
+      for (const json& name : f) {
+        bool* flag = !name.is_string() ? nullptr
+                     : name == "standard" ? &o.standard
+                     : name == "lead_lag" ? &o.lead_lag
+                     : name == "zero_displacement" ? &o.zero_displacement
+                     : name == "pole_zero" ? &o.pole_zero
+                     : nullptr;
+        if (!flag) fail("output.families", "unknown family " + name.dump() + " (standard, lead_lag, zero_displacement, pole_zero)");
+        if (*flag) fail("output.families", "family " + name.dump() + " named twice");
+        *flag = true;
+      }
+    }
+    if (k.contains("spectral")) {
+      if (!k["spectral"].is_boolean()) fail("output.spectral", "must be true or false, got " + k["spectral"].dump());
+      c.output.spectral = k["spectral"].get<bool>();
+    }
+    if (k.contains("precision")) {
+      const json& p = k["precision"];
+      if (p != "double" && p != "float") fail("output.precision", "must be \"double\" or \"float\", got " + p.dump());
+      c.output.float_constants = p == "float";
+    }
     if (c.output.header == c.output.json) fail("output", "header and json must differ");
   }
   if (j.contains("higher_order")) {

@@ -17,9 +17,14 @@ struct Axis {
   std::vector<double> values() const;
 };
 
+// What the four-family header carries (issue 19): a controller's slice names its families,
+// drops the spectral variants and stores float constants. The JSON always has everything.
 struct OutputNames {
   std::string header = "heave_tables.hpp";
   std::string json = "heave_tables.json";
+  bool standard = true, lead_lag = true, zero_displacement = true, pole_zero = true;  // output.families
+  bool spectral = true;         // output.spectral: the spectral variants (computed only when true)
+  bool float_constants = false;  // output.precision: "double" (default) or "float"
 };
 
 // The higher-order family's table (issue 10): dimensionless, over the two numbers the

@@ -67,16 +67,19 @@ SweepResult run_sweep(const SweepConfig& config, const RunOptions& options) {
         design::SolveReport solve;
         const design::Design pole_zero = design::pole_zero_design(sea, config.design, warm ? &*warm : nullptr, solve);
         warm = solve.variables;
-        // The spectral pole-zero variant, from the (31) optimum, its own neighbour and the standard filter.
-        const design::SpectralSea spectral_sea = design::table_point_sea(sea, config.design.lead_lag.jonswap_gamma);
-        std::vector<design::PoleZeroVariables> starts{solve.variables};
-        if (spectral_warm) starts.push_back(*spectral_warm);
-        starts.push_back(design::global_starts(sea, config.design, nullptr).front());
+        // The spectral pole-zero variant, from the (31) optimum, its own neighbour and the standard
+        // filter; skipped for a header without them (the (31) designs do not depend on it).
         design::SolveReport spectral;
-        design::spectral_pole_zero_from(spectral_sea, design::variant_grid(spectral_sea), config.design, starts, spectral);
-        spectral_warm = spectral.variables;
+        if (config.output.spectral) {
+          const design::SpectralSea spectral_sea = design::table_point_sea(sea, config.design.lead_lag.jonswap_gamma);
+          std::vector<design::PoleZeroVariables> starts{solve.variables};
+          if (spectral_warm) starts.push_back(*spectral_warm);
+          starts.push_back(design::global_starts(sea, config.design, nullptr).front());
+          design::spectral_pole_zero_from(spectral_sea, design::variant_grid(spectral_sea), config.design, starts, spectral);
+          spectral_warm = spectral.variables;
+        }
         PointRecord& record = result.points[point_index(config, i, j, k)];
-        record.design = rebuild_point(config, sea, solve, &pole_zero, &spectral);
+        record.design = rebuild_point(config, sea, solve, &pole_zero, config.output.spectral ? &spectral : nullptr);
         record.computed = true;
         if (options.cross_check_ipopt) {
           const design::IpoptResult ip = design::solve_pole_zero_ipopt(sea, config.design);

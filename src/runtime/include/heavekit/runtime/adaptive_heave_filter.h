@@ -12,6 +12,7 @@
 // more than gap_limit_samples in a row raise `heave_gap` until good samples return. A new
 // sea-state estimate re-designs the filter through the tables; a design that yields invalid
 // coefficients is refused and the previous one kept. No heap, no exceptions.
+#include "heavekit/runtime/numbers.h"
 #include <cmath>
 #include <cstddef>
 
@@ -213,7 +214,7 @@ class AdaptiveHeaveFilter {
     const unsigned sea = estimator_.status();
     if (settling(sea)) status |= heave_settling;
     if (sea & sea_state_calm) status |= heave_calm_sea;
-    if (lookup_status_ & ~unsigned(spectral_unavailable | higher_order_unavailable)) status |= heave_out_of_table;
+    if (lookup_status_ & ~unsigned(spectral_unavailable | higher_order_unavailable | family_unavailable)) status |= heave_out_of_table;
     if (refused_) status |= heave_design_refused;
     return {out.heave_m, out.heave_rate_m_s, status};
   }
@@ -259,7 +260,7 @@ class AdaptiveHeaveFilter {
       coast_offset_ = (last_good_u_ - filter_.input_lowpass()) + w * w * coast_heave_;
     }
     const T tau = T(consecutive_ - 1) / o_.sample_rate_hz;
-    const T fade = std::exp(-tau * w / (T(2) * T(M_PI) * o_.coast_fade_periods));
+    const T fade = std::exp(-tau * w / (T(2) * T(pi) * o_.coast_fade_periods));
     const T a = (-w * w * (coast_heave_ * std::cos(w * tau) + coast_rate_ / w * std::sin(w * tau)) +
                  coast_offset_ * (T(1) - tau * w) * std::exp(-tau * w)) *
                 fade;
@@ -310,7 +311,7 @@ class AdaptiveHeaveFilter {
     if (!o_.transients.enabled) return (sea & sea_state_settling) || T(samples_since_start_) < settling_samples_;
     if (estimator_.estimates() == 0 && !(sea & sea_state_calm)) return true;  // a calm sea is an answer too
     if (!bias_step_episode_ && corrector_.active() &&
-        (corrector_.correction_sd_m() > firm_limit_m() || corrector_.elapsed_s() < T(4) * T(M_PI) / designed_omega_p_))
+        (corrector_.correction_sd_m() > firm_limit_m() || corrector_.elapsed_s() < T(4) * T(pi) / designed_omega_p_))
       return true;
     // A start-up design warming up (the higher order's): its take-over, on the first full
     // spectrum, leaves 0.1 m for a minute on 16–20 s seas and on the bimodal one (measured).
@@ -332,7 +333,7 @@ class AdaptiveHeaveFilter {
   void redesign(T omega_p, T amplitude) noexcept {
     const TableLookup<T> looked_up = lookup_design(table_, o_.family, omega_p, amplitude, o_.sigma2, o_.spectral);
     const FilterCoefficients<T> c = make_coefficients(looked_up.design, T(1) / o_.sample_rate_hz, omega_p);
-    refused_ = !c.valid || (looked_up.status & (spectral_unavailable | higher_order_unavailable));
+    refused_ = !c.valid || (looked_up.status & (spectral_unavailable | higher_order_unavailable | family_unavailable));
     if (!c.valid) return;
     const bool shadow = o_.redesign == Redesign::shadow ||
                         (o_.redesign == Redesign::automatic && o_.family == FilterFamily::higher_order);

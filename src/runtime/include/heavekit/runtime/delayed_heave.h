@@ -42,6 +42,7 @@
 // outside [1 s, the maximum], clamped), heave_calm_sea (carried from the real-time status).
 // No heap, no exceptions. A design costs O(M·N/2 + M²) flops, at each sea-state estimate
 // (every 32 s); the per-sample cost is one M-tap product every q samples (bench).
+#include "heavekit/runtime/numbers.h"
 #include <array>
 #include <cmath>
 #include <complex>
@@ -66,6 +67,13 @@ struct DelayedOptions {
   // (its provisional ones, from 64 s at N = 2048) count as settling.
   T settle_window_fraction = T(0.5);
   std::size_t redesign_every = 4;  // sea-state estimates between designs, once settled (4: 128 s)
+  // 0: a design completes in the step that asks for it. k > 0: k units of its work a step (a
+  // unit: four spectrum bins' auto- or cross-correlation over half the lags, or one Levinson
+  // row), the old kernel serving until the new one is done, so that no sample holds a whole
+  // design (225 million instructions on a Cortex-M4F in software double; about 850 units at
+  // N = 2048, 8.5 s at 100 Hz with k = 1, none over 0.4 million). The sums are those of a
+  // design at once. A new estimate arriving first restarts the design on the new spectrum.
+  std::size_t design_units_per_step = 0;
 };
 
 template <class T>
@@ -81,16 +89,23 @@ class DelayedHeave {
  public:
   explicit DelayedHeave(const DelayedOptions<T>& o = {}) noexcept : o_(o) { reset(); }
 
+  // Everything back to construction, the rings too: a reset filter gives what a new one gives.
   void reset() noexcept {
     inputs_ = decimated_ = estimates_seen_ = steps_seen_ = 0;
-    next_estimate_ = 0;
+    next_estimate_ = first_estimate_ = 0;
+    f_.fill(T(0));
+    estimate_.fill(T(0));
+    flags_.fill(0);
     taps_ = future_ = 0;
     stride_ = 1;
     offset_ = T(0);
     refused_ = provisional_ = clamped_ = false;
     last_gap_ = last_step_ = -1;
     configured_ = false;
+    stage_ = Stage::idle;
   }
+
+  bool designing() const noexcept { return stage_ != Stage::idle; }
 
   // The longest delay this instantiation holds at a decimation q and input rate fs.
   static constexpr double max_delay_s(std::size_t q, double sample_rate_hz) noexcept {
@@ -109,11 +124,19 @@ class DelayedHeave {
       remove_step(sea, filter.last_bias_step_m_s2(), filter.last_bias_step_sample());
     }
     if (sea.decimated_count() != decimated_) push(sea.last_decimated());
+    bool began = false;
     if (sea.estimates() != estimates_seen_) {
       estimates_seen_ = sea.estimates();
       // Every estimate while the spectrum is young, then every redesign_every-th (the
       // kernel's sea changes slowly; a design is most of the cost).
-      if (!taps_ || provisional_ || o_.redesign_every <= 1 || sea.estimates() % o_.redesign_every == 0) design(sea, double(filter.options().sigma2));
+      if (!taps_ || provisional_ || o_.redesign_every <= 1 || sea.estimates() % o_.redesign_every == 0)
+        begin_design(sea, double(filter.options().sigma2)), began = true;
+    }
+    // Spread, the work starts a step later: the step that brought the estimate held its FFT.
+    if (o_.design_units_per_step == 0) {
+      if (stage_ != Stage::idle) advance_design(sea, ~std::size_t(0));
+    } else if (stage_ != Stage::idle && !began) {
+      advance_design(sea, o_.design_units_per_step);
     }
     DelayedOutput<T> out = interpolate(n);
     out.status |= now.status & heave_calm_sea;
@@ -203,7 +226,9 @@ class DelayedHeave {
     if (tau < 2 * long(q_) || !taps_) return {T(0), heave_settling};
     const long j = tau / long(q_);
     const T mu = T(tau - j * long(q_)) / T(q_);
-    if (j + long(ahead) >= long(next_estimate_) || j - 2 + long(ring) < long(next_estimate_)) return {T(0), heave_settling};
+    // All five estimates made: none ahead of the newest, none overwritten, none before the first.
+    if (j + long(ahead) >= long(next_estimate_) || j - 2 + long(ring) < long(next_estimate_) || j - 2 < long(first_estimate_))
+      return {T(0), heave_settling};
     T heave = T(0);
     unsigned char flags = 0;
     const T d[5] = {mu + T(2), mu + T(1), mu, mu - T(1), mu - T(2)};
@@ -238,11 +263,14 @@ class DelayedHeave {
     for (long target = redo < 0 ? 0 : redo; target < long(next_estimate_); ++target) estimate(std::size_t(target));
   }
 
+  // A design in three stages, each resumable between steps: the correlations over the
+  // spectrum's bins (four a unit), the Levinson solve (a row a unit), the kernel.
   template <std::size_t N>
-  void design(const SeaStateEstimator<T, N>& sea, double sigma2) noexcept {
+  void begin_design(const SeaStateEstimator<T, N>& sea, double sigma2) noexcept {
+    stage_ = Stage::idle;
     const double wp = double(sea.omega_p_rad_s()), dt = double(sea.analysis_dt_s());
     if (!(wp > 0.0) || !(dt > 0.0)) return;
-    const double period = 2.0 * M_PI / wp;
+    const double period = 2.0 * pi / wp;
     const double hi = std::fmin(double(o_.band_top_rad_s), std::fmax(3.0, double(o_.band_high) * wp));
     const double lo = std::fmin(0.2, double(o_.band_low) * wp);
     // The reach in analysis samples, and the stride: the least of 1, 2, 4 that fits it into
@@ -251,7 +279,7 @@ class DelayedHeave {
     std::size_t past = std::size_t(std::lround(double(o_.past_periods) * period / dt));
     if (future > lag_) future = lag_;
     std::size_t stride = 1;
-    while (stride < max_stride && (future + past) / stride + 1 > MaxTaps && hi * double(2 * stride) * dt <= 0.6 * M_PI) stride *= 2;
+    while (stride < max_stride && (future + past) / stride + 1 > MaxTaps && hi * double(2 * stride) * dt <= 0.6 * pi) stride *= 2;
     std::size_t m = (future + past) / stride + 1;
     if (m > MaxTaps) {  // past shrinks first, to no less than the future's reach
       const std::size_t room = (MaxTaps - 1) * stride;
@@ -260,81 +288,147 @@ class DelayedHeave {
       m = (future + past) / stride + 1;
     }
     if (m < 3) return;
-
-    // Lags ℓ·stride·dt. R_bb(ℓ) of the strided boxcar means b, and c(ℓ) = E[p(t) b(t − (stride ℓ − F) dt)],
-    // by Chebyshev and rotation recurrences along the lags (in double: they run m steps).
     for (std::size_t k = 0; k <= m; ++k) r_[k] = c_[k] = 0.0;
-    const double dw = double(sea.bin_width_rad_s()), lag_dt = double(stride) * dt;
-    const auto& psd = sea.acceleration_psd();
-    // Four bins at a time: each bin's recurrence is a dependency chain, four interleave.
-    constexpr std::size_t lanes = 4;
-    double weight[lanes], c1[lanes], prev[lanes], cur[lanes];
-    std::complex<double> e[lanes], rotate[lanes];
-    std::size_t in_band = 0;  // lanes filled for the cross-correlation
-    auto flush_cross = [&] {
-      for (std::size_t k = 0; k <= m; ++k) {
-        double sum = 0.0;
-        for (std::size_t l = 0; l < in_band; ++l) sum += e[l].real(), e[l] *= rotate[l];
-        c_[k] += sum;
-      }
-      in_band = 0;
-    };
-    for (std::size_t b0 = 1; b0 < N / 2; b0 += lanes) {
-      for (std::size_t l = 0; l < lanes; ++l) {
-        const std::size_t b = b0 + l;
-        const double w = double(b) * dw;
-        weight[l] = 0.0, c1[l] = prev[l] = cur[l] = 1.0;
-        if (b >= N / 2) continue;
-        // The boxcar over `stride` samples ending at the tap: B = (1/s) Σ_u e^{−jωu dt}.
-        std::complex<double> box = 0.0, tap = 1.0 / double(stride);
-        const std::complex<double> back = std::polar(1.0, -w * dt);
-        for (std::size_t u = 0; u < stride; ++u, tap *= back) box += tap;
-        weight[l] = double(psd[b]) * dw * std::norm(box);
-        c1[l] = prev[l] = std::cos(w * lag_dt);  // cos(−θ), then cos(0) = 1 in cur
-        if (w < lo || w > hi) continue;
-        const std::complex<double> aa = sea.anti_alias_response(w);
-        const double excess = double(psd[b]) / std::norm(aa) - double(o_.noise_margin) * sigma2 / M_PI;  // ω⁴ S_p
-        if (!(excess > 0.0)) continue;
-        const std::complex<double> g = -std::conj(aa * box) * excess * dw / (w * w);  // Φ_pb, one-sided
-        e[in_band] = g * std::polar(1.0, -w * double(future) * dt);
-        rotate[in_band] = std::polar(1.0, w * lag_dt);
-        if (++in_band == lanes) flush_cross();
-      }
-      for (std::size_t k = 0; k <= m; ++k) {
-        double sum = 0.0;
-        for (std::size_t l = 0; l < lanes; ++l) {
-          sum += weight[l] * cur[l];
-          const double next = 2.0 * c1[l] * cur[l] - prev[l];
-          prev[l] = cur[l], cur[l] = next;
+    d_ = {m, future, stride, dt, lo, hi, double(sea.bin_width_rad_s()), sigma2, 1, 0, 0, 0, 0, 0,
+          double(sea.spectrum_window_samples()) < double(o_.settle_window_fraction) * double(N)};
+    stage_ = Stage::bins;
+  }
+
+  template <std::size_t N>
+  void advance_design(const SeaStateEstimator<T, N>& sea, std::size_t units) noexcept {
+    for (; units && stage_ != Stage::idle; --units) {
+      if (stage_ == Stage::bins) {
+        // Units of half the lags each: four bins' auto-correlation, or four bins'
+        // cross-correlation once four are waiting. The sums are those of a design at once.
+        const bool bins_done = d_.next_bin >= N / 2;
+        if (!d_.flush_bins && (d_.in_band >= lanes || (bins_done && d_.in_band)))
+          d_.flush_bins = d_.in_band < lanes ? d_.in_band : lanes;  // the last ones together
+        if (d_.flush_bins) {
+          flush_cross(half_lags());
+          continue;
         }
-        r_[k] += sum;
+        if (!bins_done) {
+          if (d_.lag == 0) start_bins(sea, d_.next_bin);
+          correlate_lags(half_lags());
+          if (d_.lag > d_.m) d_.lag = 0, d_.next_bin += lanes;
+          continue;
+        }
+        difference();
+        if (!levinson_first(r_.data(), c_.data(), fw_.data(), x_.data())) {
+          refuse();
+          return;
+        }
+        d_.row = 1;
+        stage_ = Stage::levinson;
+      } else if (d_.row < d_.m - 1) {
+        if (!levinson_row(r_.data(), c_.data(), fw_.data(), x_.data(), d_.row++)) {
+          refuse();
+          return;
+        }
+      } else {
+        finish();
       }
     }
-    flush_cross();
-    // The differenced problem, in place: R_dd(k) = 2R(k) − R(k−1) − R(k+1), rhs_k = c_k − c_{k+1}.
+  }
+
+  std::size_t half_lags() const noexcept { return d_.m / 2 + 1; }
+
+  // Lags ℓ·stride·dt. R_bb(ℓ) of the strided boxcar means b, and c(ℓ) = E[p(t) b(t − (stride ℓ − F) dt)],
+  // by Chebyshev and rotation recurrences along the lags (in double: they run m steps).
+  // Four bins at a time: each bin's recurrence is a dependency chain, four interleave.
+  template <std::size_t N>
+  void start_bins(const SeaStateEstimator<T, N>& sea, std::size_t b0) noexcept {
+    const std::size_t stride = d_.stride;
+    const double dt = d_.dt, lag_dt = double(stride) * dt, dw = d_.dw;
+    const auto& psd = sea.acceleration_psd();
+    for (std::size_t l = 0; l < lanes; ++l) {
+      const std::size_t b = b0 + l;
+      const double w = double(b) * dw;
+      weight_[l] = 0.0, c1_[l] = prev_[l] = cur_[l] = 1.0;
+      if (b >= N / 2) continue;
+      // The boxcar over `stride` samples ending at the tap: B = (1/s) Σ_u e^{−jωu dt}.
+      std::complex<double> box = 0.0, tap = 1.0 / double(stride);
+      const std::complex<double> back = std::polar(1.0, -w * dt);
+      for (std::size_t u = 0; u < stride; ++u, tap *= back) box += tap;
+      weight_[l] = double(psd[b]) * dw * std::norm(box);
+      c1_[l] = prev_[l] = std::cos(w * lag_dt);  // cos(−θ), then cos(0) = 1 in cur
+      if (w < d_.lo || w > d_.hi) continue;
+      const std::complex<double> aa = sea.anti_alias_response(w);
+      const double excess = double(psd[b]) / std::norm(aa) - double(o_.noise_margin) * d_.sigma2 / pi;  // ω⁴ S_p
+      if (!(excess > 0.0)) continue;
+      const std::complex<double> g = -std::conj(aa * box) * excess * dw / (w * w);  // Φ_pb, one-sided
+      e_[d_.in_band] = g * std::polar(1.0, -w * double(d_.future) * dt);
+      rotate_[d_.in_band] = std::polar(1.0, w * lag_dt);
+      ++d_.in_band;  // flushed four at a time (room for seven)
+    }
+  }
+
+  void correlate_lags(std::size_t count) noexcept {
+    const std::size_t end = d_.lag + count < d_.m + 1 ? d_.lag + count : d_.m + 1;
+    for (std::size_t k = d_.lag; k < end; ++k) {
+      double sum = 0.0;
+      for (std::size_t l = 0; l < lanes; ++l) {
+        sum += weight_[l] * cur_[l];
+        const double next = 2.0 * c1_[l] * cur_[l] - prev_[l];
+        prev_[l] = cur_[l], cur_[l] = next;
+      }
+      r_[k] += sum;
+    }
+    d_.lag = end;
+  }
+
+  // The first flush_bins waiting, in the order they came, along `count` more lags; when all
+  // lags are done, the rest move up.
+  void flush_cross(std::size_t count) noexcept {
+    const std::size_t bins = d_.flush_bins;
+    const std::size_t end = d_.flush_lag + count < d_.m + 1 ? d_.flush_lag + count : d_.m + 1;
+    for (std::size_t k = d_.flush_lag; k < end; ++k) {
+      double sum = 0.0;
+      for (std::size_t l = 0; l < bins; ++l) sum += e_[l].real(), e_[l] *= rotate_[l];
+      c_[k] += sum;
+    }
+    d_.flush_lag = end;
+    if (end < d_.m + 1) return;
+    d_.flush_lag = d_.flush_bins = 0;
+    for (std::size_t l = bins; l < d_.in_band; ++l) e_[l - bins] = e_[l], rotate_[l - bins] = rotate_[l];
+    d_.in_band -= bins;
+  }
+
+  // The differenced problem, in place: R_dd(k) = 2R(k) − R(k−1) − R(k+1), rhs_k = c_k − c_{k+1}.
+  void difference() noexcept {
     double before = r_[1];  // R(−1) = R(1)
-    for (std::size_t k = 0; k + 1 < m; ++k) {
+    for (std::size_t k = 0; k + 1 < d_.m; ++k) {
       const double here = r_[k];
       r_[k] = 2.0 * here - before - r_[k + 1];
       before = here;
       c_[k] -= c_[k + 1];
     }
     r_[0] *= 1.0 + 1e-9;  // a whisper of white noise: Levinson stays well posed on a noiseless record
-    if (!levinson_solve(r_.data(), c_.data(), fw_.data(), x_.data(), m - 1)) {
+  }
+
+  void refuse() noexcept {
+    refused_ = true;
+    stage_ = Stage::idle;
+  }
+
+  // h = g ∗ [1, −1]: the kernel has zero sum by construction. It takes over here, at once.
+  void finish() noexcept {
+    stage_ = Stage::idle;
+    const std::size_t m = d_.m;
+    if (!all_finite(x_.data(), m - 1)) {
       refused_ = true;
       return;
     }
-    // h = g ∗ [1, −1]: the kernel has zero sum by construction.
     kernel_[0] = T(x_[0]);
     for (std::size_t i = 1; i + 1 < m; ++i) kernel_[i] = T(x_[i] - x_[i - 1]);
     kernel_[m - 1] = T(-x_[m - 2]);
-    if (!taps_) next_estimate_ = decimated_ > future ? decimated_ - future : 0;
-    taps_ = m, future_ = future, stride_ = stride;
+    if (!taps_) next_estimate_ = first_estimate_ = decimated_ > d_.future ? decimated_ - d_.future : 0;
+    taps_ = m, future_ = d_.future, stride_ = d_.stride;
     refused_ = clamped_;  // a good design clears a refused one
-    provisional_ = double(sea.spectrum_window_samples()) < double(o_.settle_window_fraction) * double(N);
+    provisional_ = d_.provisional;
   }
 
-  static constexpr std::size_t ring = MaxLag + 8, max_stride = 4, ahead = 2;
+  static constexpr std::size_t ring = MaxLag + 8, max_stride = 4, ahead = 2, lanes = 4;
   // The window spans up to max_stride·MaxTaps samples; one more MaxTaps, because a re-design
   // that shortens the reach F re-makes the estimates between the old reach and the new.
   static constexpr std::size_t stream_at_least = (max_stride + 1) * MaxTaps;
@@ -351,6 +445,7 @@ class DelayedHeave {
   T rate_ = T(100);
   long delay_samples_ = 100;
   std::size_t inputs_ = 0, decimated_ = 0, estimates_seen_ = 0, steps_seen_ = 0, next_estimate_ = 0;
+  std::size_t first_estimate_ = 0;  // the first instant estimated: the quartic needs none before it
   std::size_t taps_ = 0, future_ = 0, stride_ = 1;
   long last_gap_ = -1, last_step_ = -1;  // decimated indices
   T offset_ = T(0);                      // the bias steps removed so far
@@ -358,7 +453,21 @@ class DelayedHeave {
   std::array<T, MaxTaps> kernel_{};
   std::array<T, ring> estimate_{};
   std::array<unsigned char, ring> flags_{};
-  std::array<double, MaxTaps + 1> r_{}, c_{};  // design workspace
+  // The design in progress (begin_design … finish) and its workspace.
+  enum class Stage : unsigned char { idle, bins, levinson };
+  struct DesignInProgress {
+    std::size_t m = 0, future = 0, stride = 1;
+    double dt = 0.0, lo = 0.0, hi = 0.0, dw = 0.0, sigma2 = 0.0;
+    std::size_t next_bin = 1, row = 0, in_band = 0;  // in_band: lanes filled for the cross-correlation
+    std::size_t lag = 0, flush_lag = 0;  // the next lag of the four bins in hand, of the flush in hand
+    std::size_t flush_bins = 0;          // the bins of the flush in hand (0: none)
+    bool provisional = false;
+  };
+  Stage stage_ = Stage::idle;
+  DesignInProgress d_;
+  std::complex<double> e_[2 * lanes] = {}, rotate_[2 * lanes] = {};
+  double weight_[lanes] = {}, c1_[lanes] = {}, prev_[lanes] = {}, cur_[lanes] = {};
+  std::array<double, MaxTaps + 1> r_{}, c_{};
   std::array<double, MaxTaps> fw_{}, x_{};
 };
 

@@ -3,6 +3,7 @@
 // controller runs when its sea-state estimate changes.
 #include "heavekit/runtime/discrete_filter.h"
 #include "heavekit/runtime/table_interpolation.h"
+#include <type_traits>
 
 namespace heavekit::runtime {
 
@@ -13,6 +14,8 @@ enum LookupStatus : unsigned {
   sigma2_out_of_range = 1u << 2,    // clamped to the table's σn² edge
   spectral_unavailable = 1u << 3,   // the spectral variant was asked of a table without it: the (31) design given
   higher_order_unavailable = 1u << 4,  // the higher order was asked of a view without its table: pole-zero given
+  family_unavailable = 1u << 5,  // the family was asked of a table sliced without it (output.families):
+                                 // refused, and the table's first family given (pole-zero if it has it)
 };
 
 template <class T>
@@ -28,67 +31,123 @@ struct HigherOrderTableView {
   GridView grid;  // axes ν, β (one point, 0, without drift) and a single-point third axis
   int pole_pairs = 0;
   double drift_m2_s5 = 0.0;  // the q its β stands for
-  const double* gain = nullptr;
-  const double* omega_c_ratio = nullptr;  // its pole-zero start's ωc/ωp
-  const double* pole_omega_ratio[max_pole_pairs] = {};
-  const double* pole_zeta[max_pole_pairs] = {};
-  const double* zero_c_ratio[max_pole_pairs - 2] = {};
-  const double* zero_d_ratio[max_pole_pairs - 2] = {};
+  ColumnView gain;
+  ColumnView omega_c_ratio;  // its pole-zero start's ωc/ωp
+  ColumnView pole_omega_ratio[max_pole_pairs] = {};
+  ColumnView pole_zeta[max_pole_pairs] = {};
+  ColumnView zero_c_ratio[max_pole_pairs - 2] = {};
+  ColumnView zero_d_ratio[max_pole_pairs - 2] = {};
 };
 
 // Non-owning view of a design table: the grid and one parameter column per design
-// quantity, each grid.size() long, row-major as in the generated header.
+// quantity, each grid.size() long, row-major as in the generated header. A header sliced for
+// a controller (the sweep's output section) leaves families out: their columns are null.
 struct DesignTableView {
   GridView grid;
   double zeta = 0.70710678118654752;
-  const double* standard_omega_c_rad_s = nullptr;
-  const double* lead_lag_omega_c_rad_s = nullptr;
-  const double* lead_lag_v = nullptr;
-  const double* lead_lag_w_rad_s = nullptr;
-  const double* zero_displacement_omega_c_rad_s = nullptr;
-  const double* zero_displacement_a_rad_s = nullptr;
-  const double* pole_zero_omega_c_rad_s = nullptr;
-  const double* pole_zero_gain = nullptr;
-  const double* pole_zero_zero_rad_s = nullptr;
-  const double* pole_zero_pole_rad_s = nullptr;
+  ColumnView standard_omega_c_rad_s;
+  ColumnView lead_lag_omega_c_rad_s;
+  ColumnView lead_lag_v;
+  ColumnView lead_lag_w_rad_s;
+  ColumnView zero_displacement_omega_c_rad_s;
+  ColumnView zero_displacement_a_rad_s;
+  ColumnView pole_zero_omega_c_rad_s;
+  ColumnView pole_zero_gain;
+  ColumnView pole_zero_zero_rad_s;
+  ColumnView pole_zero_pole_rad_s;
   // The spectral variants (the same families re-optimized for the spectrum-weighted error),
-  // in the same order; null in tables without them.
-  const double* spectral[10] = {};
+  // in the same order; null in tables without them (a sliced family's stay null too).
+  ColumnView spectral[10] = {};
   const HigherOrderTableView* higher_order = nullptr;  // the higher-order family's table, if any
   bool has_spectral() const noexcept {
-    for (const double* c : spectral)
+    for (const ColumnView& c : spectral)
       if (!c) return false;
+    return true;
+  }
+  // The first column of each of the paper's families, in the order of FilterFamily.
+  bool has_family(FilterFamily f) const noexcept {
+    switch (f) {
+      case FilterFamily::standard: return bool(standard_omega_c_rad_s);
+      case FilterFamily::lead_lag: return bool(lead_lag_omega_c_rad_s);
+      case FilterFamily::zero_displacement: return bool(zero_displacement_omega_c_rad_s);
+      case FilterFamily::pole_zero: return bool(pole_zero_omega_c_rad_s);
+      case FilterFamily::higher_order: return higher_order != nullptr;
+    }
+    return false;
+  }
+  // A family's spectral variant: all its spectral columns present.
+  bool has_spectral(FilterFamily f) const noexcept {
+    const int first[4] = {0, 1, 4, 6}, count[4] = {1, 3, 2, 4};
+    const int i = static_cast<int>(f);
+    if (i < 0 || i > 3) return false;
+    for (int k = first[i]; k < first[i] + count[i]; ++k)
+      if (!spectral[k]) return false;
     return true;
   }
 };
 
-// The view of a generated header's tables: view_of<heavekit::tables::Table>().
+// Sliced headers (issue 19) say which families and variants they carry; a full header from
+// before the slicing has all of them and no flags, hence the fallbacks.
+template <class Table, class = void>
+struct table_flags {
+  static constexpr bool standard = true, lead_lag = true, zero_displacement = true, pole_zero = true, spectral = true;
+};
+template <class Table>
+struct table_flags<Table, std::void_t<decltype(Table::has_pole_zero)>> {
+  static constexpr bool standard = Table::has_standard, lead_lag = Table::has_lead_lag,
+                        zero_displacement = Table::has_zero_displacement, pole_zero = Table::has_pole_zero,
+                        spectral = Table::has_spectral;
+};
+
+// The view of a generated header's tables: view_of<heavekit::tables::Table>(). The header's
+// constants may be double or float (output.precision); families it leaves out stay null.
 template <class Table>
 DesignTableView view_of() noexcept {
-  static_assert(Table::pole_zero_gain.size() ==
-                    Table::omega_p_rad_s.size() * Table::amplitude_m.size() * Table::sigma2_m2_s3.size(),
-                "table arrays do not match the grid");
+  using flags = table_flags<Table>;
+  constexpr std::size_t points = Table::omega_p_rad_s.size() * Table::amplitude_m.size() * Table::sigma2_m2_s3.size();
   DesignTableView v;
   v.grid = {{{Table::omega_p_rad_s.data(), Table::omega_p_rad_s.size(), Table::omega_p_log_spacing},
              {Table::amplitude_m.data(), Table::amplitude_m.size(), Table::amplitude_log_spacing},
              {Table::sigma2_m2_s3.data(), Table::sigma2_m2_s3.size(), Table::sigma2_log_spacing}}};
   v.zeta = Table::zeta;
-  v.standard_omega_c_rad_s = Table::standard_omega_c_rad_s.data();
-  v.lead_lag_omega_c_rad_s = Table::lead_lag_omega_c_rad_s.data();
-  v.lead_lag_v = Table::lead_lag_v.data();
-  v.lead_lag_w_rad_s = Table::lead_lag_w_rad_s.data();
-  v.zero_displacement_omega_c_rad_s = Table::zero_displacement_omega_c_rad_s.data();
-  v.zero_displacement_a_rad_s = Table::zero_displacement_a_rad_s.data();
-  v.pole_zero_omega_c_rad_s = Table::pole_zero_omega_c_rad_s.data();
-  v.pole_zero_gain = Table::pole_zero_gain.data();
-  v.pole_zero_zero_rad_s = Table::pole_zero_zero_rad_s.data();
-  v.pole_zero_pole_rad_s = Table::pole_zero_pole_rad_s.data();
-  const double* spectral[10] = {Table::spectral_standard_omega_c_rad_s.data(), Table::spectral_lead_lag_omega_c_rad_s.data(),
-                                Table::spectral_lead_lag_v.data(), Table::spectral_lead_lag_w_rad_s.data(),
-                                Table::spectral_zero_displacement_omega_c_rad_s.data(), Table::spectral_zero_displacement_a_rad_s.data(),
-                                Table::spectral_pole_zero_omega_c_rad_s.data(), Table::spectral_pole_zero_gain.data(),
-                                Table::spectral_pole_zero_zero_rad_s.data(), Table::spectral_pole_zero_pole_rad_s.data()};
-  for (int i = 0; i < 10; ++i) v.spectral[i] = spectral[i];
+  if constexpr (flags::standard) {
+    static_assert(Table::standard_omega_c_rad_s.size() == points, "table arrays do not match the grid");
+    v.standard_omega_c_rad_s = Table::standard_omega_c_rad_s.data();
+    if constexpr (flags::spectral) v.spectral[0] = Table::spectral_standard_omega_c_rad_s.data();
+  }
+  if constexpr (flags::lead_lag) {
+    static_assert(Table::lead_lag_v.size() == points, "table arrays do not match the grid");
+    v.lead_lag_omega_c_rad_s = Table::lead_lag_omega_c_rad_s.data();
+    v.lead_lag_v = Table::lead_lag_v.data();
+    v.lead_lag_w_rad_s = Table::lead_lag_w_rad_s.data();
+    if constexpr (flags::spectral) {
+      v.spectral[1] = Table::spectral_lead_lag_omega_c_rad_s.data();
+      v.spectral[2] = Table::spectral_lead_lag_v.data();
+      v.spectral[3] = Table::spectral_lead_lag_w_rad_s.data();
+    }
+  }
+  if constexpr (flags::zero_displacement) {
+    static_assert(Table::zero_displacement_a_rad_s.size() == points, "table arrays do not match the grid");
+    v.zero_displacement_omega_c_rad_s = Table::zero_displacement_omega_c_rad_s.data();
+    v.zero_displacement_a_rad_s = Table::zero_displacement_a_rad_s.data();
+    if constexpr (flags::spectral) {
+      v.spectral[4] = Table::spectral_zero_displacement_omega_c_rad_s.data();
+      v.spectral[5] = Table::spectral_zero_displacement_a_rad_s.data();
+    }
+  }
+  if constexpr (flags::pole_zero) {
+    static_assert(Table::pole_zero_gain.size() == points, "table arrays do not match the grid");
+    v.pole_zero_omega_c_rad_s = Table::pole_zero_omega_c_rad_s.data();
+    v.pole_zero_gain = Table::pole_zero_gain.data();
+    v.pole_zero_zero_rad_s = Table::pole_zero_zero_rad_s.data();
+    v.pole_zero_pole_rad_s = Table::pole_zero_pole_rad_s.data();
+    if constexpr (flags::spectral) {
+      v.spectral[6] = Table::spectral_pole_zero_omega_c_rad_s.data();
+      v.spectral[7] = Table::spectral_pole_zero_gain.data();
+      v.spectral[8] = Table::spectral_pole_zero_zero_rad_s.data();
+      v.spectral[9] = Table::spectral_pole_zero_pole_rad_s.data();
+    }
+  }
   return v;
 }
 
@@ -102,9 +161,9 @@ FilterDesign<T> higher_order_design_at(const HigherOrderTableView& ho, T omega_p
   const T wp = omega_p_rad_s, a2 = amplitude_m * amplitude_m;
   const T nu = sigma2 / (a2 * wp * wp * wp), beta = T(ho.drift_m2_s5) / (a2 * wp * wp * wp * wp * wp);
   AxisPosition<T> pos[3] = {locate(ho.grid.axes[0], nu), locate(ho.grid.axes[1], beta),
-                            locate(ho.grid.axes[2], T(ho.grid.axes[2].count ? ho.grid.axes[2].values[0] : 0))};
+                            locate(ho.grid.axes[2], ho.grid.axes[2].count ? ho.grid.axes[2].values.at<T>(0) : T(0))};
   for (AxisPosition<T>& p : pos) p.fraction = p.fraction < T(0.5) ? T(0) : T(1);
-  auto at = [&](const double* column) { return interpolate(ho.grid, column, pos); };
+  auto at = [&](ColumnView column) { return interpolate(ho.grid, column, pos); };
   FilterDesign<T> d;
   d.family = FilterFamily::higher_order;
   d.pole_pairs = ho.pole_pairs;
@@ -133,8 +192,8 @@ TableLookup<T> lookup_design(const DesignTableView& table, FilterFamily family, 
   TableLookup<T> out;
   out.status = (pos[0].clamped ? omega_p_out_of_range : 0u) | (pos[1].clamped ? amplitude_out_of_range : 0u) |
                (pos[2].clamped ? sigma2_out_of_range : 0u);
-  auto at = [&](const double* column) { return interpolate(grid, column, pos); };
-  const double* const paper[10] = {table.standard_omega_c_rad_s, table.lead_lag_omega_c_rad_s, table.lead_lag_v,
+  auto at = [&](ColumnView column) { return interpolate(grid, column, pos); };
+  const ColumnView paper[10] = {table.standard_omega_c_rad_s, table.lead_lag_omega_c_rad_s, table.lead_lag_v,
                                    table.lead_lag_w_rad_s, table.zero_displacement_omega_c_rad_s,
                                    table.zero_displacement_a_rad_s, table.pole_zero_omega_c_rad_s, table.pole_zero_gain,
                                    table.pole_zero_zero_rad_s, table.pole_zero_pole_rad_s};
@@ -142,7 +201,7 @@ TableLookup<T> lookup_design(const DesignTableView& table, FilterFamily family, 
     if (const HigherOrderTableView* ho = table.higher_order) {
       auto edge = [&](int k, T x) {  // the sea state clamped to the grid, as for the other families
         const AxisView& a = grid.axes[k];
-        return a.count ? std::fmin(std::fmax(x, T(a.values[0])), T(a.values[a.count - 1])) : x;
+        return a.count ? std::fmin(std::fmax(x, a.values.at<T>(0)), a.values.at<T>(a.count - 1)) : x;
       };
       const T wp = edge(0, omega_p_rad_s), ap = edge(1, amplitude_m), s2 = edge(2, sigma2);
       out.design = higher_order_design_at(*ho, wp, ap, s2);
@@ -150,10 +209,22 @@ TableLookup<T> lookup_design(const DesignTableView& table, FilterFamily family, 
     }
     out.status |= higher_order_unavailable;
     family = FilterFamily::pole_zero;
-    spectral = table.has_spectral();
+    spectral = table.has_spectral(family);
   }
-  const double* const* c = spectral && table.has_spectral() ? table.spectral : paper;
-  if (spectral && !table.has_spectral()) out.status |= spectral_unavailable;
+  if (!table.has_family(family)) {
+    out.status |= family_unavailable;
+    const FilterFamily order[4] = {FilterFamily::pole_zero, FilterFamily::standard, FilterFamily::lead_lag,
+                                   FilterFamily::zero_displacement};
+    for (FilterFamily f : order)
+      if (table.has_family(f)) {
+        family = f;
+        break;
+      }
+    if (!table.has_family(family)) return out;  // an empty view: the zero design, refused
+  }
+  const bool use_spectral = spectral && table.has_spectral(family);
+  const ColumnView* c = use_spectral ? table.spectral : paper;
+  if (spectral && !use_spectral) out.status |= spectral_unavailable;
   FilterDesign<T>& d = out.design;
   d.family = family;
   d.zeta = T(table.zeta);

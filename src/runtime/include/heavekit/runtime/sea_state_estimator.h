@@ -13,6 +13,7 @@
 //       the frequency domain), or eq. (14) as printed, √(2/N Σ a_j²/ωp⁴), if chosen;
 //   calm sea (Ap below calm_amplitude_m): hold the last good state (or the defaults);
 //   both estimates are low-passed with estimate_time_constant_s, as the paper does.
+#include "heavekit/runtime/numbers.h"
 #include <array>
 #include <cmath>
 #include <complex>
@@ -60,6 +61,11 @@ struct SeaStateOptions {
   T default_omega_p_rad_s = T(0.63);
   T default_amplitude_m = T(1);
   AmplitudeMethod amplitude_method = AmplitudeMethod::band_moment;
+  // 0: an update runs within the sample that completes its window. k > 0: k stages of it a
+  // sample (the packing and bit reversal, each FFT pass, the spectra, the estimate: 13 at
+  // N = 2048), the estimate published when the last is done, so that no sample holds a whole
+  // update (0.7 million instructions on a Cortex-M4F at N = 2048 otherwise).
+  std::size_t update_stages_per_sample = 0;
 };
 
 template <class T, std::size_t N = 2048>
@@ -74,17 +80,18 @@ class SeaStateEstimator {
     design_anti_alias();
     window_power_ = T(0);
     for (std::size_t i = 0; i < N; ++i) {
-      window_[i] = T(0.5) - T(0.5) * std::cos(T(2) * T(M_PI) * T(i) / T(N));
+      window_[i] = T(0.5) - T(0.5) * std::cos(T(2) * T(pi) * T(i) / T(N));
       window_power_ += window_[i] * window_[i];
     }
     for (std::size_t k = 0; k < N / 2; ++k) {
-      cos_[k] = std::cos(T(2) * T(M_PI) * T(k) / T(N));
-      sin_[k] = std::sin(T(2) * T(M_PI) * T(k) / T(N));
+      cos_[k] = std::cos(T(2) * T(pi) * T(k) / T(N));
+      sin_[k] = std::sin(T(2) * T(pi) * T(k) / T(N));
     }
     for (auto& s : aa_state_) s = {T(0), T(0)};
     buffer_.fill(T(0));
     spectrum_.fill(T(0));
     count_ = phase_ = since_update_ = 0;
+    stage_ = Stage::idle;
     spectra_ = 0;
     omega_p_ = o_.default_omega_p_rad_s;
     amplitude_ = o_.default_amplitude_m;
@@ -95,29 +102,35 @@ class SeaStateEstimator {
   }
 
   // One raw sample (gravity removed). Returns true when a new estimate was published.
+  // True when a new estimate was published with this sample.
   bool add(T acceleration) noexcept {
     const T y = anti_alias(acceleration, aa_state_);
-    if (++phase_ < decimation_) return false;
+    bool published = stage_ != Stage::idle && advance(o_.update_stages_per_sample);
+    if (++phase_ < decimation_) return published;
     phase_ = 0;
     buffer_[count_ % N] = y;
     ++count_;
+    std::size_t length = 0;
     if (count_ < N) {
       // A first sea state long before the full window: the window so far, from N/8 and at
       // every doubling (64, 128, 256 s at 4 Hz), Hann-windowed over its own length.
-      if (count_ < N / 8 || (count_ & (count_ - 1)) != 0) return false;
-      update(count_);
-      return true;
+      if (count_ >= N / 8 && (count_ & (count_ - 1)) == 0) length = count_;
+    } else if (++since_update_ >= o_.update_every) {
+      since_update_ = 0;
+      length = N;
     }
-    if (++since_update_ < o_.update_every) return false;
-    since_update_ = 0;
-    update(N);
-    return true;
+    if (!length) return published;
+    if (stage_ != Stage::idle) published = advance(all_stages) || published;  // one unfinished: at once
+    begin_update(length);
+    if (o_.update_stages_per_sample == 0) published = advance(all_stages) || published;
+    return published;
   }
+  bool updating() const noexcept { return stage_ != Stage::idle; }
 
   T omega_p_rad_s() const noexcept { return omega_p_; }
   T amplitude_m() const noexcept { return amplitude_; }
   unsigned status() const noexcept { return status_; }
-  T bin_width_rad_s() const noexcept { return T(2) * T(M_PI) / (T(N) * dt_); }
+  T bin_width_rad_s() const noexcept { return T(2) * T(pi) / (T(N) * dt_); }
   // Estimates published since reset, provisional ones included (0: the defaults are in use).
   std::size_t estimates() const noexcept { return estimates_; }
 
@@ -154,7 +167,7 @@ class SeaStateEstimator {
 
   void design_anti_alias() noexcept {
     // Butterworth 4th order at 0.3 × the analysis rate, bilinear with prewarping.
-    const T fc = T(0.3) * o_.analysis_rate_hz, K = std::tan(T(M_PI) * fc / o_.sample_rate_hz);
+    const T fc = T(0.3) * o_.analysis_rate_hz, K = std::tan(T(pi) * fc / o_.sample_rate_hz);
     const T q[2] = {T(0.54119610014619698), T(1.3065629648763766)};  // 1/(2 cos(π/8)), 1/(2 cos(3π/8))
     for (int s = 0; s < 2; ++s) {
       const T norm = T(1) / (T(1) + K / q[s] + K * K);
@@ -180,7 +193,7 @@ class SeaStateEstimator {
     const T dw = bin_width_rad_s();
     for (std::size_t k = 0; k < N / 2; ++k) {
       const T w = T(k) * dw;
-      const T excess = spectrum_[k] - o_.sigma2 / T(M_PI);
+      const T excess = spectrum_[k] - o_.sigma2 / T(pi);
       heave_[k] = (k == 0 || w < o_.omega_min_rad_s || !(excess > T(0))) ? T(0) : excess / (w * w * w * w);
     }
   }
@@ -210,7 +223,11 @@ class SeaStateEstimator {
 
   // length < N: a provisional spectrum of the first `length` samples (mean removed, zero
   // padded), which the first full window replaces; it publishes a settling estimate.
-  void update(std::size_t length) noexcept {
+  static constexpr std::size_t all_stages = ~std::size_t(0);
+  enum class Stage : unsigned char { idle, pack, passes, spectra, estimate };
+
+  // The window is taken at once (the ring moves on); the rest in stages (advance).
+  void begin_update(std::size_t length) noexcept {
     // Hann-windowed periodogram → one-sided acceleration PSD per rad/s, averaged.
     window_samples_ = length;
     T power_sum = window_power_;
@@ -219,7 +236,7 @@ class SeaStateEstimator {
       for (std::size_t i = 0; i < length; ++i) mean += buffer_[i] / T(length);
       power_sum = T(0);
       for (std::size_t i = 0; i < N; ++i) {
-        const T w = i < length ? T(0.5) - T(0.5) * std::cos(T(2) * T(M_PI) * T(i) / T(length)) : T(0);
+        const T w = i < length ? T(0.5) - T(0.5) * std::cos(T(2) * T(pi) * T(i) / T(length)) : T(0);
         windowed_[i] = i < length ? w * (buffer_[i] - mean) : T(0);
         power_sum += w * w;
       }
@@ -227,9 +244,43 @@ class SeaStateEstimator {
       for (std::size_t i = 0; i < N; ++i) windowed_[i] = window_[i] * buffer_[(count_ + i) % N];
       if (spectra_ == 0) tracked_ = T(0);  // the provisional peaks do not hold the first full spectrum
     }
-    real_fft_power(windowed_, fft_, cos_, sin_, power_);
+    pending_length_ = length;
+    pending_power_sum_ = power_sum;
+    stage_ = Stage::pack;
+  }
+
+  bool advance(std::size_t stages) noexcept {
+    for (; stages && stage_ != Stage::idle; --stages) {
+      switch (stage_) {
+        case Stage::pack:
+          real_fft_pack(windowed_, fft_);
+          bit_reverse(fft_);
+          pass_length_ = 2;
+          stage_ = Stage::passes;
+          break;
+        case Stage::passes:
+          fft_pass(fft_, pass_length_);
+          pass_length_ <<= 1;
+          if (pass_length_ > N / 2) stage_ = Stage::spectra;
+          break;
+        case Stage::spectra:
+          real_fft_power_of(fft_, cos_, sin_, power_);
+          average_spectra(pending_length_, pending_power_sum_);
+          stage_ = Stage::estimate;
+          break;
+        case Stage::estimate:
+          stage_ = Stage::idle;
+          estimate(pending_length_);
+          return true;
+        case Stage::idle: break;
+      }
+    }
+    return false;
+  }
+
+  void average_spectra(std::size_t length, T power_sum) noexcept {
     T alpha = spectra_ == 0 ? T(1) : std::fmin(T(1), T(o_.update_every) * dt_ / o_.spectrum_time_constant_s);
-    const T scale = dt_ / (T(M_PI) * power_sum);
+    const T scale = dt_ / (T(pi) * power_sum);
     changed_ = spectra_ > 0 && length == N && sea_changed(scale);
     if (changed_) alpha = std::fmax(alpha, o_.change_alpha);
     for (std::size_t k = 0; k < N / 2; ++k) {
@@ -238,7 +289,9 @@ class SeaStateEstimator {
     }
     if (length == N) ++spectra_;
     compute_heave_psd();
+  }
 
+  void estimate(std::size_t length) noexcept {
     // The highest maximum of the heave spectrum within the search band.
     const T dw = bin_width_rad_s();
     std::size_t best = 0;
@@ -317,7 +370,7 @@ class SeaStateEstimator {
     for (std::size_t k = 1; k < N / 2; ++k) {
       const T w = T(k) * dw;
       if (w < o_.omega_min_rad_s || w > o_.omega_max_rad_s) continue;
-      const T w4 = w * w * w * w, noise = o_.sigma2 / T(M_PI);
+      const T w4 = w * w * w * w, noise = o_.sigma2 / T(pi);
       const T now = std::fmax(scale * power_[k] - noise, T(0)) / w4, avg = std::fmax(spectrum_[k] - noise, T(0)) / w4;
       m0_new += now, m1_new += now * w, m0_avg += avg, m1_avg += avg * w;
     }
@@ -360,6 +413,9 @@ class SeaStateEstimator {
   std::array<T, N> buffer_{}, window_{};
   std::array<T, N / 2> heave_{};
   T window_power_ = T(1);
+  Stage stage_ = Stage::idle;  // an update in progress (update_stages_per_sample > 0)
+  std::size_t pending_length_ = 0, pass_length_ = 2;
+  T pending_power_sum_ = T(1);
   std::array<T, N> windowed_{};
   std::array<std::complex<T>, N / 2> fft_{};
   std::array<T, N / 2> cos_{}, sin_{}, power_{};

@@ -9,8 +9,28 @@
 
 namespace heavekit::runtime {
 
+// A column of table constants, double or float (the sweep's `output.precision`), read as T.
+// One view type for both, converting at look-up rather than a view templated on the constant
+// type: a look-up runs once per re-design (seconds apart), so the branch costs nothing
+// measurable, while a template would multiply AdaptiveHeaveFilter and the C interface by
+// the constant type. A float table on a float build converts nothing (no software double).
+struct ColumnView {
+  const double* f64 = nullptr;
+  const float* f32 = nullptr;
+  constexpr ColumnView() noexcept = default;
+  constexpr ColumnView(std::nullptr_t) noexcept {}
+  constexpr ColumnView(const double* p) noexcept : f64(p) {}
+  constexpr ColumnView(const float* p) noexcept : f32(p) {}
+  constexpr explicit operator bool() const noexcept { return f64 || f32; }
+  template <class T>
+  T at(std::size_t i) const noexcept {
+    return f64 ? T(f64[i]) : T(f32[i]);
+  }
+  double operator[](std::size_t i) const noexcept { return at<double>(i); }  // for host code
+};
+
 struct AxisView {
-  const double* values = nullptr;  // ascending
+  ColumnView values;  // ascending
   std::size_t count = 0;
   bool log_spacing = true;
 };
@@ -26,28 +46,31 @@ template <class T>
 AxisPosition<T> locate(const AxisView& axis, T x) noexcept {
   AxisPosition<T> p;
   if (axis.count < 2) {
-    p.clamped = !(x == T(axis.count ? axis.values[0] : 0));
+    // A one-point axis is a slice for one IMU (or one sea): a query within 0.1 % of its value
+    // is that IMU, written with other rounding (a data sheet's figure against the table's).
+    const T v = axis.count ? axis.values.at<T>(0) : T(0);
+    p.clamped = !(std::fabs(x - v) <= T(1e-3) * std::fabs(v));
     return p;
   }
   const std::size_t last = axis.count - 1;
-  if (!(x > T(axis.values[0]))) {  // also catches NaN
-    p.clamped = !(x == T(axis.values[0]));
+  if (!(x > axis.values.at<T>(0))) {  // also catches NaN
+    p.clamped = !(x == axis.values.at<T>(0));
     return p;
   }
-  if (!(x < T(axis.values[last]))) {
+  if (!(x < axis.values.at<T>(last))) {
     p.index = last - 1;
     p.fraction = T(1);
-    p.clamped = !(x == T(axis.values[last]));
+    p.clamped = !(x == axis.values.at<T>(last));
     return p;
   }
   std::size_t lo = 0, hi = last;
   while (hi - lo > 1) {
     const std::size_t mid = (lo + hi) / 2;
-    if (T(axis.values[mid]) <= x) lo = mid;
+    if (axis.values.at<T>(mid) <= x) lo = mid;
     else hi = mid;
   }
   p.index = lo;
-  const T a = T(axis.values[lo]), b = T(axis.values[lo + 1]);
+  const T a = axis.values.at<T>(lo), b = axis.values.at<T>(lo + 1);
   p.fraction = axis.log_spacing ? (std::log(x) - std::log(a)) / (std::log(b) - std::log(a)) : (x - a) / (b - a);
   return p;
 }
@@ -59,7 +82,7 @@ struct GridView {
 
 // Blends the 8 corners of the cell at `pos` in `data` (a grid.size() array).
 template <class T>
-T interpolate(const GridView& grid, const double* data, const AxisPosition<T> (&pos)[3]) noexcept {
+T interpolate(const GridView& grid, ColumnView data, const AxisPosition<T> (&pos)[3]) noexcept {
   const std::size_t n1 = grid.axes[1].count, n2 = grid.axes[2].count;
   T result = T(0);
   for (int corner = 0; corner < 8; ++corner) {
@@ -76,7 +99,7 @@ T interpolate(const GridView& grid, const double* data, const AxisPosition<T> (&
       weight *= single ? T(1) : (upper ? pos[k].fraction : T(1) - pos[k].fraction);
     }
     if (weight == T(0)) continue;
-    result += weight * T(data[(idx[0] * n1 + idx[1]) * n2 + idx[2]]);
+    result += weight * data.at<T>((idx[0] * n1 + idx[1]) * n2 + idx[2]);
   }
   return result;
 }

@@ -1,0 +1,150 @@
+#!/usr/bin/env bash
+# make embedded (issue 19): the firmware (apps/embedded) cross-built for a Cortex-M4F (float)
+# and a Cortex-M7 (double) at -Os and -O2, run under QEMU on the MPS2 boards, its heave
+# compared with the host build of the same firmware, and the footprint table printed.
+#
+# Instructions are counted with QEMU's -icount (shift 6: each instruction is 64 ns of virtual
+# time, read off the CMSDK timer at 25 MHz: 1.6 ticks an instruction). They are
+# instructions, not cycles: a Cortex-M4 takes 1 to 3 cycles for most, 14 for a float divide.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+bin=${BUILD_DIR:-build}/bin
+out=${EMBEDDED_DIR:-build-embedded}
+seconds=${EMBEDDED_SECONDS:-3600}
+start=$SECONDS
+scripts/install-deps.sh embedded
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
+
+# The sea: realistic-mems (JONSWAP Hs 4 m, Tp 10 s, a good MEMS IMU), an hour at 100 Hz.
+for real in float double; do
+  "$bin/heavekit_record" write --scenario realistic-mems --duration "$seconds" --real $real \
+    --out "$out/record_$real.bin" --truth "$out/truth.bin" > "$out/record_$real.txt"
+done
+cat "$out/record_float.txt"
+
+warnings=(-Wall -Wextra -Werror -Wdouble-promotion)
+cxx_flags=(-std=c++17 -fno-exceptions -fno-rtti -fno-threadsafe-statics -ffunction-sections -fdata-sections)
+c_flags=(-std=c99 -ffunction-sections -fdata-sections)
+includes=(-I"$root/src/runtime/include" -I"$root/src/runtime/c" -I"$root/apps/embedded" -I"$root/tables"
+          -I"$root/tables/controller")
+
+# name cpu real opt fft higher_order flash_bytes ram_bytes
+builds=(
+  "m4f-pz-Os      m4 float  -Os 2048 no  524288  131072"
+  "m4f-pz-O2      m4 float  -O2 2048 no  524288  131072"
+  "m4f-pz-O2-1024 m4 float  -O2 1024 no  524288  131072"
+  "m4f-pz-O2-512  m4 float  -O2 512  no  524288  131072"
+  "m4f-ho-O2      m4 float  -O2 2048 yes 524288  131072"
+  "m7-ho-Os       m7 double -Os 2048 yes 2097152 524288"
+  "m7-ho-O2       m7 double -O2 2048 yes 2097152 524288"
+)
+
+build_one() {  # name cpu real opt fft ho flash ram
+  local name=$1 cpu=$2 real=$3 opt=$4 fft=$5 ho=$6 flash=$7 ram=$8 dir="$out/$1"
+  mkdir -p "$dir/target" "$dir/host"
+  local defs=(-DHEAVEKIT_C_FFT_SIZE=$fft -DHEAVEKIT_C_DELAY_SAMPLES=128)
+  if [ "$real" = double ]; then
+    defs+=(-DHEAVEKIT_C_DOUBLE -DHEAVEKIT_TABLE_HEADER='"heave_tables_m7.hpp"')
+  else
+    defs+=(-DHEAVEKIT_TABLE_HEADER='"heave_tables_m4f.hpp"')
+  fi
+  [ "$ho" = yes ] && defs+=(-DHEAVEKIT_HIGHER_ORDER_HEADER='"heave_higher_order_imu.hpp"')
+  local arch
+  case $cpu in
+    m4) arch=(-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16) ;;
+    m7) arch=(-mcpu=cortex-m7 -mthumb -mfloat-abi=hard -mfpu=fpv5-d16) ;;
+  esac
+  local cc=arm-none-eabi-gcc cxx=arm-none-eabi-g++
+  (
+    cd "$dir/target"
+    $cc "${arch[@]}" $opt "${c_flags[@]}" "${warnings[@]}" "${defs[@]}" "${includes[@]}" -c "$root/apps/embedded/firmware.c" -o firmware.o
+    $cc "${arch[@]}" $opt "${c_flags[@]}" "${warnings[@]}" "${defs[@]}" "${includes[@]}" -c "$root/apps/embedded/board_qemu.c" -o board.o
+    $cxx "${arch[@]}" $opt "${cxx_flags[@]}" "${warnings[@]}" "${defs[@]}" "${includes[@]}" -c "$root/apps/embedded/cascade.cpp" -o cascade.o
+    $cxx "${arch[@]}" $opt "${cxx_flags[@]}" "${warnings[@]}" "${defs[@]}" "${includes[@]}" -c "$root/src/runtime/c/heavekit_runtime.cpp" -o heavekit_runtime.o
+    $cxx "${arch[@]}" $opt -nostartfiles --specs=nano.specs --specs=nosys.specs -Wl,--gc-sections -Wl,--no-warn-rwx-segments \
+      -T "$root/apps/embedded/cortex_m.ld" -Wl,--defsym=FLASH_BYTES=$flash -Wl,--defsym=RAM_BYTES=$ram \
+      -Wl,-Map=firmware.map firmware.o board.o cascade.o heavekit_runtime.o -lm -o firmware.elf
+  )
+  (
+    cd "$dir/host"
+    local host_defs=("${defs[@]}")
+    gcc -O2 "${c_flags[@]}" "${warnings[@]}" "${host_defs[@]}" "${includes[@]}" -c "$root/apps/embedded/firmware.c" -o firmware.o
+    gcc -O2 "${c_flags[@]}" "${warnings[@]}" "${host_defs[@]}" "${includes[@]}" -c "$root/apps/embedded/board_host.c" -o board.o
+    g++ -O2 "${cxx_flags[@]}" "${warnings[@]}" "${host_defs[@]}" "${includes[@]}" -c "$root/apps/embedded/cascade.cpp" -o cascade.o
+    g++ -O2 "${cxx_flags[@]}" "${warnings[@]}" "${host_defs[@]}" "${includes[@]}" -c "$root/src/runtime/c/heavekit_runtime.cpp" -o heavekit_runtime.o
+    g++ firmware.o board.o cascade.o heavekit_runtime.o -o firmware -lm
+  )
+}
+
+run_one() {  # name cpu real
+  local name=$1 cpu=$2 real=$3 dir="$out/$1" machine
+  case $cpu in m4) machine=mps2-an386 ;; m7) machine=mps2-an500 ;; esac
+  ln -sf "$out/record_$real.bin" "$dir/target/record.bin"
+  ln -sf "$out/record_$real.bin" "$dir/host/record.bin"
+  (cd "$dir/host" && ./firmware > run.txt)
+  (cd "$dir/target" && timeout 1200 qemu-system-arm -M $machine -nographic -monitor none -serial null \
+      -semihosting-config enable=on,target=native -icount shift=6,align=off,sleep=off \
+      -kernel firmware.elf > run.txt 2>&1) || { cat "$dir/target/run.txt"; echo "embedded: $name failed under QEMU"; return 1; }
+  grep -q "firmware: done" "$dir/target/run.txt" || { cat "$dir/target/run.txt"; echo "embedded: $name did not finish"; return 1; }
+}
+
+field() { sed -n "s/.*pass=$2 .*$3=\([0-9]*\).*/\1/p" "$1"; }
+
+for b in "${builds[@]}"; do
+  read -r name cpu real opt fft ho flash ram <<< "$b"
+  t0=$SECONDS
+  build_one $name $cpu $real $opt $fft $ho $flash $ram
+  run_one $name $cpu $real
+  echo "embedded: $name built and run in $((SECONDS - t0)) s"
+done
+
+# Instructions from ticks, by each image's own calibration loop (board_qemu.c).
+report="$out/footprint.txt"
+{
+  printf '%-15s %6s %6s %6s %6s | %6s %6s %8s %7s %10s | %6s %7s %10s | %8s\n' build flash ram data+bss stack \
+    casc rt rt_worst adapt adapt_worst casc_ho adapt_ho adapt_worst_ho max_diff
+  printf '%-15s %6s %6s %6s %6s | %-41s | %-26s | %8s\n' "" kB kB kB kB \
+    "pole-zero: instructions per sample" "higher order: instr./sample" m
+} > "$report"
+for b in "${builds[@]}"; do
+  read -r name cpu real opt fft ho flash ram <<< "$b"
+  dir="$out/$name"
+  run="$dir/target/run.txt"
+  read -r text data bss < <(arm-none-eabi-size -A "$dir/target/firmware.elf" | awk '
+    /^\.text|^\.rodata|^\.ARM\.exidx/ {t += $2} /^\.data/ {d += $2} /^\.bss/ {b += $2} END {print t, d, b}')
+  cal=$(sed -n 's/.*ticks_per_2M_instructions=\([0-9]*\).*/\1/p' "$run")
+  stack=$(sed -n 's/.*stack_bytes=\([0-9]*\).*/\1/p' "$run" | sort -n | tail -1)
+  per() {  # ticks, samples: instructions per sample
+    awk -v t="$1" -v n="$2" -v c="$cal" 'BEGIN { if (t == "" || n == "" || n == 0) print "-"; else printf "%.0f", t * 2e6 / c / n }'
+  }
+  mean() { per "$(field "$run" "$1" ticks_total)" "$(field "$run" "$1" samples)"; }
+  worst() { per "$(field "$run" "$1" ticks_worst)" "$(field "$run" "$1" samples | sed 's/.*/1/')"; }
+  diff=0
+  for fam in pole_zero higher_order; do
+    [ -f "$dir/target/heave_$fam.bin" ] || continue
+    "$bin/heavekit_record" compare --real $real --truth "$out/truth.bin" "$dir/target/heave_$fam.bin" \
+      "$dir/host/heave_$fam.bin" > "$dir/compare_$fam.txt"
+    diff=$(awk -v a="$diff" -v d="$(cat "$dir/compare_$fam.txt")" 'BEGIN {
+      n = split(d, kv, /[ =]/); m = a; for (i = 1; i < n; i += 2) if (kv[i] ~ /diff/ && kv[i + 1] + 0 > m) m = kv[i + 1] + 0; print m }')
+  done
+  printf '%-15s %6.1f %6.1f %6.1f %6.1f | %6s %6s %8s %7s %10s | %6s %7s %10s | %8.2g\n' "$name" \
+    "$(awk -v x=$((text + data)) 'BEGIN{print x/1024}')" "$(awk -v x=$((data + bss + stack)) 'BEGIN{print x/1024}')" \
+    "$(awk -v x=$((data + bss)) 'BEGIN{print x/1024}')" "$(awk -v x=$stack 'BEGIN{print x/1024}')" \
+    "$(mean cascade_pole_zero)" "$(mean realtime_pole_zero)" "$(worst realtime_pole_zero)" \
+    "$(mean adaptive_pole_zero)" "$(worst adaptive_pole_zero)" \
+    "$(mean cascade_higher_order)" "$(mean adaptive_higher_order)" "$(worst adaptive_higher_order)" "$diff" >> "$report"
+done
+cat "$report"
+cat <<'NOTE'
+
+flash: .text + .rodata + .data's image; ram: .data + .bss + the stack's high-water mark (painted).
+casc: the bare cascade at one design; rt: the adaptive filter without the delayed output; adapt:
+with it (D = 30 s); each amortized over the record (its FFTs and re-designs included); *_worst:
+the most expensive single sample. Instructions per sample under QEMU -icount, not cycles.
+max_diff: the largest heave difference from the host build of the same firmware (real-time and
+delayed outputs, every family) [m]. Per build and family:
+NOTE
+for f in "$out"/*/compare_*.txt; do echo "  $(basename "$(dirname "$f")") $(basename "$f" .txt | sed 's/compare_//'): $(cat "$f")"; done
+echo "embedded: done in $((SECONDS - start)) s"
