@@ -14,6 +14,7 @@ option(HEAVEKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(HEAVEKIT_TESTS "Build the tests" ON)
 option(HEAVEKIT_BENCHMARKS "Build the benchmarks (Google Benchmark)" ON)
 option(HEAVEKIT_FUZZ "Build the libFuzzer targets (clang), with ASan and UBSan" OFF)
+option(HEAVEKIT_UNITY_BUILD "Compile the design library and the CLI in unity batches" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 

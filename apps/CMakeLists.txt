@@ -14,6 +14,7 @@ add_executable(heavekit
   heavekit/filter_options.cpp
 )
 target_link_libraries(heavekit PRIVATE heavekit_design CLI11::CLI11 nlohmann_json::nlohmann_json heavekit_warnings)
+set_target_properties(heavekit PROPERTIES UNITY_BUILD ${HEAVEKIT_UNITY_BUILD})
 
 # The records and comparisons of `make embedded` (scripts/embedded.sh).
 add_executable(heavekit_record embedded/record_tool.cpp)

@@ -92,12 +92,23 @@ run_one() {  # name cpu real
 
 field() { sed -n "s/.*pass=$2 .*$3=\([0-9]*\).*/\1/p" "$1"; }
 
+# One image per core at a time: -icount makes the counts independent of the host's load.
+pids=()
 for b in "${builds[@]}"; do
   read -r name cpu real opt fft ho flash ram <<< "$b"
-  t0=$SECONDS
-  build_one $name $cpu $real $opt $fft $ho $flash $ram
-  run_one $name $cpu $real
-  echo "embedded: $name built and run in $((SECONDS - t0)) s"
+  while [ "$(jobs -rp | wc -l)" -ge "$(nproc)" ]; do sleep 0.2; done
+  (
+    t0=$SECONDS
+    build_one $name $cpu $real $opt $fft $ho $flash $ram
+    run_one $name $cpu $real
+    echo "embedded: $name built and run in $((SECONDS - t0)) s"
+  ) > "$out/$name.log" 2>&1 &
+  pids+=("$!")
+done
+for i in "${!builds[@]}"; do
+  read -r name _ <<< "${builds[$i]}"
+  if ! wait "${pids[$i]}"; then cat "$out/$name.log"; echo "embedded: $name FAILED"; exit 1; fi
+  cat "$out/$name.log"
 done
 
 # Instructions from ticks, by each image's own calibration loop (board_qemu.c).

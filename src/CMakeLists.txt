@@ -51,6 +51,9 @@ add_library(heavekit_design STATIC
   io/atomic_file.cpp
 )
 add_library(heavekit::design ALIAS heavekit_design)
+# Unity batches: Eigen, Boost and nlohmann parsed once per eight files, not once per file
+# (a third of the library's compile time, in each of CI's three builds).
+set_target_properties(heavekit_design PROPERTIES UNITY_BUILD ${HEAVEKIT_UNITY_BUILD})
 target_include_directories(heavekit_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(heavekit_design PUBLIC HEAVEKIT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(heavekit_design

@@ -117,7 +117,7 @@ bool error_of(const Model& m, const T* x, T& out) {
   return error_of_polynomials(m, num, den, out);
 }
 
-double objective(unsigned, const double* x, double*, void* data) {
+double higher_order_objective(unsigned, const double* x, double*, void* data) {
   auto* m = static_cast<Model*>(data);
   ++m->evaluations;
   std::vector<double> num, den;
@@ -208,7 +208,7 @@ HigherOrderDesign higher_order_design(const SpectralSea& sea, const DesignOption
       w.push_back(std::log(warm_start->zero_d_rad2_s2[j]));
     }
     for (unsigned i = 0; i < n; ++i) w[i] = std::clamp(w[i], lo[i], hi[i]);
-    if (objective(n, w.data(), nullptr, &m) < objective(n, x.data(), nullptr, &m)) {
+    if (higher_order_objective(n, w.data(), nullptr, &m) < higher_order_objective(n, x.data(), nullptr, &m)) {
       x = w;
       out.warm_start_used = true;
     }
@@ -217,7 +217,7 @@ HigherOrderDesign higher_order_design(const SpectralSea& sea, const DesignOption
   nlopt::opt opt(nlopt::LN_BOBYQA, n);
   opt.set_lower_bounds(lo);
   opt.set_upper_bounds(hi);
-  opt.set_min_objective(objective, &m);
+  opt.set_min_objective(higher_order_objective, &m);
   opt.set_ftol_rel(1e-12);
   opt.set_xtol_rel(1e-10);
   opt.set_maxeval(ho.max_evaluations);
@@ -230,7 +230,7 @@ HigherOrderDesign higher_order_design(const SpectralSea& sea, const DesignOption
     }
   }
   double E = 0.0;
-  if (!error_of(m, x.data(), E) || !(objective(n, x.data(), nullptr, &m) <= objective(n, embedded.data(), nullptr, &m))) {
+  if (!error_of(m, x.data(), E) || !(higher_order_objective(n, x.data(), nullptr, &m) <= higher_order_objective(n, embedded.data(), nullptr, &m))) {
     x = embedded;  // never worse than the pole-zero start
     error_of(m, x.data(), E);
   }
