@@ -41,6 +41,18 @@ builds=(
   "m7-ho-O2       m7 double -O2 2048 yes 2097152 524288"
 )
 
+# An image's four objects in the current folder, for the target or the host: the same
+# sources, defines and warnings; only the compilers, the board layer and the flags differ.
+objects() {  # cc cxx board flags... (uses the caller's defs)
+  local cc=$1 cxx=$2 board=$3
+  shift 3
+  $cc "$@" "${c_flags[@]}" "${warnings[@]}" "${defs[@]}" "${includes[@]}" -c "$root/apps/embedded/firmware.c" -o firmware.o
+  $cc "$@" "${c_flags[@]}" "${warnings[@]}" "${defs[@]}" "${includes[@]}" -c "$root/apps/embedded/$board" -o board.o
+  $cxx "$@" "${cxx_flags[@]}" "${warnings[@]}" "${defs[@]}" "${includes[@]}" -c "$root/apps/embedded/cascade.cpp" -o cascade.o
+  $cxx "$@" "${cxx_flags[@]}" "${warnings[@]}" "${defs[@]}" "${includes[@]}" -c "$root/src/runtime/c/heavekit_runtime.cpp" \
+    -o heavekit_runtime.o
+}
+
 build_one() {  # name cpu real opt fft ho flash ram
   local name=$1 cpu=$2 real=$3 opt=$4 fft=$5 ho=$6 flash=$7 ram=$8 dir="$out/$1"
   mkdir -p "$dir/target" "$dir/host"
@@ -59,21 +71,14 @@ build_one() {  # name cpu real opt fft ho flash ram
   local cc=arm-none-eabi-gcc cxx=arm-none-eabi-g++
   (
     cd "$dir/target"
-    $cc "${arch[@]}" $opt "${c_flags[@]}" "${warnings[@]}" "${defs[@]}" "${includes[@]}" -c "$root/apps/embedded/firmware.c" -o firmware.o
-    $cc "${arch[@]}" $opt "${c_flags[@]}" "${warnings[@]}" "${defs[@]}" "${includes[@]}" -c "$root/apps/embedded/board_qemu.c" -o board.o
-    $cxx "${arch[@]}" $opt "${cxx_flags[@]}" "${warnings[@]}" "${defs[@]}" "${includes[@]}" -c "$root/apps/embedded/cascade.cpp" -o cascade.o
-    $cxx "${arch[@]}" $opt "${cxx_flags[@]}" "${warnings[@]}" "${defs[@]}" "${includes[@]}" -c "$root/src/runtime/c/heavekit_runtime.cpp" -o heavekit_runtime.o
+    objects $cc $cxx board_qemu.c "${arch[@]}" $opt
     $cxx "${arch[@]}" $opt -nostartfiles --specs=nano.specs --specs=nosys.specs -Wl,--gc-sections -Wl,--no-warn-rwx-segments \
       -T "$root/apps/embedded/cortex_m.ld" -Wl,--defsym=FLASH_BYTES=$flash -Wl,--defsym=RAM_BYTES=$ram \
       -Wl,-Map=firmware.map firmware.o board.o cascade.o heavekit_runtime.o -lm -o firmware.elf
   )
   (
     cd "$dir/host"
-    local host_defs=("${defs[@]}")
-    gcc -O2 "${c_flags[@]}" "${warnings[@]}" "${host_defs[@]}" "${includes[@]}" -c "$root/apps/embedded/firmware.c" -o firmware.o
-    gcc -O2 "${c_flags[@]}" "${warnings[@]}" "${host_defs[@]}" "${includes[@]}" -c "$root/apps/embedded/board_host.c" -o board.o
-    g++ -O2 "${cxx_flags[@]}" "${warnings[@]}" "${host_defs[@]}" "${includes[@]}" -c "$root/apps/embedded/cascade.cpp" -o cascade.o
-    g++ -O2 "${cxx_flags[@]}" "${warnings[@]}" "${host_defs[@]}" "${includes[@]}" -c "$root/src/runtime/c/heavekit_runtime.cpp" -o heavekit_runtime.o
+    objects gcc g++ board_host.c -O2
     g++ firmware.o board.o cascade.o heavekit_runtime.o -o firmware -lm
   )
 }
@@ -135,7 +140,7 @@ for b in "${builds[@]}"; do
   diff=0
   for fam in pole_zero higher_order; do
     [ -f "$dir/target/heave_$fam.bin" ] || continue
-    "$bin/heavekit_record" compare --real $real --truth "$out/truth.bin" "$dir/target/heave_$fam.bin" \
+    "$bin/heavekit_record" compare --real $real --record "$out/record_$real.bin" --truth "$out/truth.bin" "$dir/target/heave_$fam.bin" \
       "$dir/host/heave_$fam.bin" > "$dir/compare_$fam.txt"
     diff=$(awk -v a="$diff" -v d="$(cat "$dir/compare_$fam.txt")" 'BEGIN {
       n = split(d, kv, /[ =]/); m = a; for (i = 1; i < n; i += 2) if (kv[i] ~ /diff/ && kv[i + 1] + 0 > m) m = kv[i + 1] + 0; print m }')

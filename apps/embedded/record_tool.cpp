@@ -1,7 +1,7 @@
 // heavekit_record: the records `make embedded` feeds its firmware, and the comparison of
 // what a QEMU run wrote with what the host build of the same firmware wrote.
 //   heavekit_record write --scenario realistic-mems --real float --out record.bin --truth truth.bin
-//   heavekit_record compare --real float --truth truth.bin target.bin host.bin
+//   heavekit_record compare --real float --record record.bin --truth truth.bin target.bin host.bin
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdint>
@@ -59,12 +59,24 @@ int real_bytes_of(const std::string& real) {
   throw std::invalid_argument("--real must be float or double, got '" + real + "'");
 }
 
+// The sample rate from a record's header [Hz].
+double sample_rate_of(const std::string& path) {
+  if (path.empty()) throw std::invalid_argument("--truth needs --record (the record's header gives the sample rate)");
+  std::ifstream in(path, std::ios::binary);
+  RecordHeader h;
+  if (!in.read(reinterpret_cast<char*>(&h), sizeof h) || std::memcmp(h.magic, RecordHeader{}.magic, sizeof h.magic) != 0)
+    throw std::invalid_argument("--record " + path + ": not a heavekit record");
+  if (!(h.sample_rate_hz > 0.0f) || !std::isfinite(h.sample_rate_hz))
+    throw std::invalid_argument("--record " + path + ": sample_rate_hz " + std::to_string(h.sample_rate_hz) + " is not a rate");
+  return h.sample_rate_hz;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"heavekit_record: records for the Cortex-M firmware, and the comparison of its heave with the host's"};
   app.require_subcommand(1);
-  std::string scenario = "realistic-mems", real = "float", out, truth, a, b;
+  std::string scenario = "realistic-mems", real = "float", out, truth, record, a, b;
   double duration_s = 3600, skip_s = 600;
   CLI::App* write = app.add_subcommand("write", "simulate a record and write it in the firmware's format");
   write->add_option("--scenario", scenario, "named scenario (heavekit simulate --list-scenarios)");
@@ -75,7 +87,8 @@ int main(int argc, char** argv) {
   CLI::App* compare = app.add_subcommand("compare", "the largest heave difference between two firmware outputs");
   compare->add_option("--real", real, "float or double");
   compare->add_option("--truth", truth, "the true heave, for each output's RMS error after --skip");
-  compare->add_option("--skip", skip_s, "seconds left out of the RMS error (settling) [s]");
+  compare->add_option("--record", record, "the record both were fed: its header gives the sample rate for --skip");
+  compare->add_option("--skip", skip_s, "seconds left out of the RMS error (settling) [s]")->check(CLI::Range(0.0, 86400.0));
   compare->add_option("target", a, "heave_<family>.bin from QEMU")->required();
   compare->add_option("host", b, "heave_<family>.bin from the host build")->required();
   CLI11_PARSE(app, argc, argv);
@@ -104,6 +117,7 @@ int main(int argc, char** argv) {
                   sea.amplitude_m);
       return 0;
     }
+    const double sample_rate_hz = truth.empty() ? 0.0 : sample_rate_of(record);
     const std::vector<double> x = read_reals(a, rb), y = read_reals(b, rb);
     if (x.size() != y.size() || x.empty())
       throw std::invalid_argument(a + " and " + b + " differ in length (" + std::to_string(x.size()) + " and " +
@@ -118,7 +132,7 @@ int main(int argc, char** argv) {
     if (!truth.empty()) {
       const std::vector<double> t = read_reals(truth, 8);
       if (t.size() * 2 != x.size()) throw std::invalid_argument(truth + " does not match " + a);
-      const std::size_t skip = static_cast<std::size_t>(skip_s * 100.0);
+      const std::size_t skip = static_cast<std::size_t>(skip_s * sample_rate_hz);
       double e2 = 0;
       std::size_t n = 0;
       for (std::size_t k = skip; k < t.size(); ++k, ++n) e2 += (x[2 * k] - t[k]) * (x[2 * k] - t[k]);
