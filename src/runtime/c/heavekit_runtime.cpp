@@ -36,8 +36,8 @@ struct NoDelayedOutput {  // HEAVEKIT_C_DELAY_SAMPLES 0: the delayed output is n
     return {Real(0), 0u};
   }
 };
-using Delayed = std::conditional_t<delay_samples != 0, DelayedHeave<Real, 384, (delay_samples ? delay_samples : 8)>,
-                                   NoDelayedOutput>;
+using DelayedBuilt = DelayedHeave<Real, 384, (delay_samples ? delay_samples : 8)>;
+using Delayed = std::conditional_t<delay_samples != 0, DelayedBuilt, NoDelayedOutput>;
 
 struct Impl {
   // The filter keeps a copy of the view; the higher order's part is pointed at, so it lives here.
@@ -81,11 +81,11 @@ const Impl* impl(const heavekit_filter* f) noexcept {
   return std::launder(reinterpret_cast<const Impl*>(f->storage.bytes));
 }
 
+// The delayed output's reach at this rate, at the estimator's decimation (as it computes it).
 Real max_delay(Real sample_rate_hz) noexcept {
   if (!delay_samples) return Real(0);
-  const SeaStateOptions<Real> sea{};
-  const long q = std::lround(sample_rate_hz / sea.analysis_rate_hz);
-  return Real((delay_samples + 2) * std::size_t(q < 1 ? 1 : q)) / sample_rate_hz;
+  const long q = std::lround(sample_rate_hz / SeaStateOptions<Real>{}.analysis_rate_hz);
+  return Real(DelayedBuilt::max_delay_s(std::size_t(q < 1 ? 1 : q), double(sample_rate_hz)));
 }
 
 }  // namespace

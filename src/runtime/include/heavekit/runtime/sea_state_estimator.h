@@ -101,8 +101,7 @@ class SeaStateEstimator {
     estimates_ = window_samples_ = 0;
   }
 
-  // One raw sample (gravity removed). Returns true when a new estimate was published.
-  // True when a new estimate was published with this sample.
+  // One raw sample (gravity removed). True when a new estimate was published with this sample.
   bool add(T acceleration) noexcept {
     const T y = anti_alias(acceleration, aa_state_);
     bool published = stage_ != Stage::idle && advance(o_.update_stages_per_sample);
