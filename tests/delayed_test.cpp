@@ -42,15 +42,15 @@ double delayed_limit(const sim::Scenario& s, double delay_s) {
 
 }  // namespace
 
-TEST_CASE("constant-bias: the delayed heave within 1.6× its delayed limit at D 30 s, 1.7× at 150 s and 1.8× at 5 s, valid from 4.5 minutes on") {
+TEST_CASE("constant-bias: the delayed heave within 1.5× its delayed limit at D 5 s and 30 s, 1.6× at 150 s, valid once the estimator's window is full") {
   const sim::Scenario s = sim::scenario("constant-bias");
   const sim::Trial trial = sim::run_trial(s);
   const auto runs = run_pole_zero(s, trial, {5.0, 30.0, 150.0});
   REQUIRE(runs.size() == 1);
   REQUIRE(runs[0].delayed.size() == 3);
-  // Measured here: 1.63×, 1.47×, 1.56× (docs/delayed_heave.md). The issue asks 1.5× at 5 s:
-  // not met over these 30 minutes (1.47× over 3 hours; the docs say where the rest goes).
-  const double bound[3] = {1.8, 1.6, 1.7};
+  // Measured here: 1.44×, 1.41×, 1.48× (docs/delayed_heave.md); the issue asks 1.5× at 5 s and
+  // 2× at 30 and 150 s.
+  const double bound[3] = {1.5, 1.5, 1.6};
   for (std::size_t i = 0; i < 3; ++i) {
     const sim::DelayedScore score = sim::score_delayed(runs[0].delayed[i], trial.truth.heave_m, s.sample_rate_hz);
     const double limit = delayed_limit(s, score.delay_s);
@@ -58,7 +58,10 @@ TEST_CASE("constant-bias: the delayed heave within 1.6× its delayed limit at D 
               << score.settling_time_s << " s, " << 100 * score.within_spec_share << " % within "
               << score.spec_tolerance_m << " m");
     REQUIRE(score.settled);
-    CHECK(score.settling_time_s < 270.0);  // the instants from 4.5 minutes after power-on on are valid
+    // Valid from the first design on a full 512-s window (the estimator's first full estimate
+    // comes at 544 s), less the delay: 540, 515 and 449 s measured.
+    CHECK(score.settling_time_s < 560.0);
+    CHECK(score.settling_time_s > 400.0);  // not before the window is full: its designs are worse
     CHECK(score.rms_m < bound[i] * limit);
     CHECK(score.rms_m > limit);  // no estimator beats the limit: a score below it is a scoring bug
     CHECK(score.within_spec_share > 0.97);

@@ -100,8 +100,9 @@ bool run_one(const char* name) {
   // At least the step (the stuck sensor's first 200 samples, not yet known to be stuck,
   // are a jump as well).
   const bool detected = adaptive.bias_steps_detected() >= 1 && adaptive_higher.bias_steps_detected() >= 1;
-  // The delayed output designed and running for most of the record (it settles in minutes).
-  const bool delayed_ran = delayed.taps() > 0 && delayed_valid > 150000;
+  // The delayed output designed and running for most of the record: valid once the
+  // estimator's window is full (about 9 of the record's 33 minutes).
+  const bool delayed_ran = delayed.taps() > 0 && delayed_valid > 140000;
   const bool ok = allocations == 0 && finite && filter.finite() && worst < T(100) && detected && delayed_ran;
   std::printf("%s: %s (%ld heap allocations, output bounded by %g m, bias steps detected %zu and %zu, delayed output "
               "valid for %zu samples with %zu taps)\n", name, ok ? "passed" : "FAILED", allocations, double(worst),

@@ -84,7 +84,7 @@ TEST_CASE("a slice on a σn² node gives exactly the full tables' pole-zero desi
   CHECK(header.find("inline constexpr bool has_spectral = false;") != std::string::npos);
   CHECK(header.find("std::array<double, 168> standard_omega_c_rad_s") == std::string::npos);
   CHECK(header.find("spectral_pole_zero_gain") == std::string::npos);
-  CHECK(header.find("std::array<double, 168> pole_zero_gain") != std::string::npos);
+  CHECK(header.find("std::array<double, " + std::to_string(ht::omega_p_count * ht::amplitude_count) + "> pole_zero_gain") != std::string::npos);
   fs::remove_all(dir);
 }
 
@@ -119,7 +119,7 @@ TEST_CASE("a slice at an IMU's own σn² designs as well as the full table inter
   CHECK(worst_full <= reported.at("interpolation").at("max_rel_excess_J").get<double>());
   // Float constants: each the nearest float to the double design, and 4 bytes a value.
   const std::string header = io::read_file(dir + "/slice.hpp");
-  CHECK(header.find("inline constexpr std::array<float, 168> pole_zero_gain{") != std::string::npos);
+  CHECK(header.find("inline constexpr std::array<float, " + std::to_string(ht::omega_p_count * ht::amplitude_count) + "> pole_zero_gain{") != std::string::npos);
   CHECK(header.find("inline constexpr bool float_constants = true;") != std::string::npos);
   fs::remove_all(dir);
 }

@@ -13,7 +13,7 @@ namespace ht = heavekit::tables;
 
 static_assert(ht::point_count == ht::omega_p_count * ht::amplitude_count * ht::sigma2_count);
 static_assert(ht::pole_zero_gain.size() == ht::point_count);
-static_assert(ht::omega_p_rad_s.front() <= 0.25 && ht::omega_p_rad_s.back() >= 2.1, "periods 3 to 25 s");
+static_assert(ht::omega_p_rad_s.front() <= 0.15 && ht::omega_p_rad_s.back() >= 2.1, "periods 3 to 42 s");
 static_assert(ht::amplitude_m.front() <= 0.1 && ht::amplitude_m.back() >= 8.0, "amplitudes 0.1 to 8 m");
 static_assert(ht::higher_order::gain.size() == ht::higher_order::noise_number.size() * ht::higher_order::drift_number.size());
 static_assert(ht::higher_order::drift_m2_s5 == ht::drift_m2_s5, "both tables for the same sensor");

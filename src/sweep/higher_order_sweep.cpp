@@ -13,11 +13,13 @@
 namespace heavekit::sweep {
 namespace {
 
+// Nodes 1/per_decade of a decade apart from lo, the grid's low corner (which the Ap and σn²
+// maxima and the ωp maximum fix), to the first at or past hi: a grid reaching further
+// (a lower ωp minimum, say) adds nodes and moves none of the old ones.
 std::vector<double> log_axis(double lo, double hi, double per_decade) {
   const int count = std::max(2, static_cast<int>(std::ceil(std::log10(hi / lo) * per_decade - 1e-9)) + 1);
   std::vector<double> v(static_cast<std::size_t>(count));
-  for (int i = 0; i < count; ++i) v[static_cast<std::size_t>(i)] = lo * std::pow(hi / lo, double(i) / (count - 1));
-  v.front() = lo, v.back() = hi;
+  for (int i = 0; i < count; ++i) v[static_cast<std::size_t>(i)] = lo * std::pow(10.0, double(i) / per_decade);
   return v;
 }
 

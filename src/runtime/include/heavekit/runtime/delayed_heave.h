@@ -25,7 +25,8 @@
 // σn² follows core/units.h: Snn(ω) = σn² two-sided, σn²/π one-sided per rad/s.
 //
 // Time: f_j is taken at input sample (j + 1)·q − 1 (q the decimation). The estimates p̂_j wait
-// in a ring; the output at input sample n is the quartic through the five p̂ around n − D.
+// in a ring; the output at input sample n is the quartic through the five p̂ j − 3 … j + 1
+// around n − D.
 // Memory grows with D by 5 bytes (float) per 0.25 s beyond the kernel's reach: float, MaxTaps
 // 384: 22.4 kB for D = 30 s (MaxLag 128), 30.7 kB for D = 450 s (MaxLag 1800), of which
 // 12.3 kB is the double design workspace; double: 32.2 and 47.2 kB.
@@ -64,8 +65,11 @@ struct DelayedOptions {
   // scatter about the floor, and taken as heave they let noise ÷ ω⁴ through.
   T noise_margin = T(2);
   // Estimates from a design on a spectrum of fewer than this × the estimator's N samples
-  // (its provisional ones, from 64 s at N = 2048) count as settling.
-  T settle_window_fraction = T(0.5);
+  // (its provisional ones, from 64 s at N = 2048) count as settling. The whole window: on
+  // half of it (256 s at 4 Hz) the D = 5 s estimate is 17–18 mm RMS against 12 mm once the
+  // window is full (constant-bias); at D ≥ 30 s the difference is 10 %. 0.5 clears the bit
+  // about 290 s sooner, for that.
+  T settle_window_fraction = T(1);
   std::size_t redesign_every = 4;  // sea-state estimates between designs, once settled (4: 128 s)
   // 0: a design completes in the step that asks for it. k > 0: k units of its work a step (a
   // unit: four spectrum bins' auto- or cross-correlation over half the lags, or one Levinson
@@ -158,7 +162,7 @@ class DelayedHeave {
     const long lo = long(4 * q_), hi = long((MaxLag + 2) * q_);
     delay_samples_ = requested < lo ? lo : (requested > hi ? hi : requested);
     clamped_ = refused_ = delay_samples_ != requested;
-    lag_ = std::size_t(delay_samples_ / long(q_)) - ahead;  // the quartic needs p̂ two instants past the target
+    lag_ = std::size_t(delay_samples_ / long(q_)) - ahead;  // the quartic needs p̂ one instant past the target
     configured_ = true;
   }
 
@@ -217,25 +221,27 @@ class DelayedHeave {
     return ((acc[0] + acc[1]) + (acc[2] + acc[3])) / T(S);
   }
 
-  // The quartic (Lagrange) through p̂ at the decimated instants j − 2 … j + 2 around n − D
-  // (j ≤ n − D < j + 1): its error on a wave of ω·0.25 s = 0.6 rad (2.5 rad/s) is 1·10⁻³,
-  // measured against the quintic over j − 2 … j + 3, whose extra 0.25 s of reach lost more
-  // (1.72× against 1.63× the limit at D = 5 s on constant-bias; equal on wind-sea).
+  // The quartic (Lagrange) through p̂ at the decimated instants j − 3 … j + 1 around n − D
+  // (j ≤ n − D < j + 1): one instant past the target, not two, so the kernel reaches 0.25 s
+  // further. Its error on a wave of ω·0.25 s = 0.6 rad (2.5 rad/s) is 2·10⁻³. Measured at
+  // D = 5 s on constant-bias (× the delayed limit, settled on half a window): centred,
+  // j − 2 … j + 2, 1.63; this, 1.55; extrapolated from j − 4 … j, 1.67 (and 2.7 at D = 30 s:
+  // the error at 3 rad/s).
   DelayedOutput<T> interpolate(long n) const noexcept {
     const long tau = n - delay_samples_ - long(q_ - 1);  // input samples after f_0's instant
-    if (tau < 2 * long(q_) || !taps_) return {T(0), heave_settling};
+    if (tau < 3 * long(q_) || !taps_) return {T(0), heave_settling};
     const long j = tau / long(q_);
     const T mu = T(tau - j * long(q_)) / T(q_);
     // All five estimates made: none ahead of the newest, none overwritten, none before the first.
-    if (j + long(ahead) >= long(next_estimate_) || j - 2 + long(ring) < long(next_estimate_) || j - 2 < long(first_estimate_))
+    if (j + long(ahead) >= long(next_estimate_) || j - 3 + long(ring) < long(next_estimate_) || j - 3 < long(first_estimate_))
       return {T(0), heave_settling};
     T heave = T(0);
     unsigned char flags = 0;
-    const T d[5] = {mu + T(2), mu + T(1), mu, mu - T(1), mu - T(2)};
+    const T d[5] = {mu + T(3), mu + T(2), mu + T(1), mu, mu - T(1)};
     const T w[5] = {d[1] * d[2] * d[3] * d[4] / T(24), -d[0] * d[2] * d[3] * d[4] / T(6), d[0] * d[1] * d[3] * d[4] / T(4),
                     -d[0] * d[1] * d[2] * d[4] / T(6), d[0] * d[1] * d[2] * d[3] / T(24)};
     for (long i = 0; i < 5; ++i) {
-      const std::size_t slot = std::size_t(j - 2 + i) % ring;
+      const std::size_t slot = std::size_t(j - 3 + i) % ring;
       heave += w[i] * estimate_[slot];
       flags |= flags_[slot];
     }
@@ -428,7 +434,7 @@ class DelayedHeave {
     provisional_ = d_.provisional;
   }
 
-  static constexpr std::size_t ring = MaxLag + 8, max_stride = 4, ahead = 2, lanes = 4;
+  static constexpr std::size_t ring = MaxLag + 8, max_stride = 4, ahead = 1, lanes = 4;
   // The window spans up to max_stride·MaxTaps samples; one more MaxTaps, because a re-design
   // that shortens the reach F re-makes the estimates between the old reach and the new.
   static constexpr std::size_t stream_at_least = (max_stride + 1) * MaxTaps;

@@ -43,7 +43,7 @@ struct SeaStateOptions {
   T sample_rate_hz = T(100);
   T analysis_rate_hz = T(4);
   std::size_t update_every = 128;  // decimated samples between spectra (32 s at 4 Hz)
-  T omega_min_rad_s = T(0.2);     // low-frequency floor of the peak search
+  T omega_min_rad_s = T(0.13);    // low-frequency floor of the peak search: Tp 48 s, below the default grid (45 s)
   T omega_max_rad_s = T(4.0);
   T sigma2 = T(0);                // accelerometer σn², removed from S_a before ÷ ω⁴
   T spectrum_time_constant_s = T(600);
@@ -193,7 +193,7 @@ class SeaStateEstimator {
     for (std::size_t k = 0; k < N / 2; ++k) {
       const T w = T(k) * dw;
       const T excess = spectrum_[k] - o_.sigma2 / T(pi);
-      heave_[k] = (k == 0 || w < o_.omega_min_rad_s || !(excess > T(0))) ? T(0) : excess / (w * w * w * w);
+      heave_[k] = (k < first_bin || w < o_.omega_min_rad_s || !(excess > T(0))) ? T(0) : excess / (w * w * w * w);
     }
   }
 
@@ -223,6 +223,9 @@ class SeaStateEstimator {
   // length < N: a provisional spectrum of the first `length` samples (mean removed, zero
   // padded), which the first full window replaces; it publishes a settling estimate.
   static constexpr std::size_t all_stages = ~std::size_t(0);
+  // Bins 1 and 2 hold the Hann window's leakage of the bias and its drift: never heave, on
+  // a short window too (N = 256 at 4 Hz puts bin 2 at 0.2 rad/s, above omega_min_rad_s).
+  static constexpr std::size_t first_bin = 3;
   enum class Stage : unsigned char { idle, pack, passes, spectra, estimate };
 
   // The window is taken at once (the ring moves on); the rest in stages (advance).
@@ -294,16 +297,16 @@ class SeaStateEstimator {
     // The highest maximum of the heave spectrum within the search band.
     const T dw = bin_width_rad_s();
     std::size_t best = 0;
-    for (std::size_t k = 2; k + 1 < N / 2; ++k) {
+    for (std::size_t k = first_bin; k + 1 < N / 2; ++k) {
       const T w = T(k) * dw;
       if (w < o_.omega_min_rad_s || w > o_.omega_max_rad_s) continue;
       if (smoothed_psd(k) > (best ? smoothed_psd(best) : T(0))) best = k;
     }
-    if (best < 2) return hold_calm();
+    if (best < first_bin) return hold_calm();
     if (o_.peak_choice == PeakChoice::lowest_significant) {
       const T highest_energy = band_energy(T(best) * dw);
       // A distinct system: below 0.7 × the highest peak, with a valley under half its height between.
-      for (std::size_t k = 2; T(k) < T(0.7) * T(best); ++k) {
+      for (std::size_t k = first_bin; T(k) < T(0.7) * T(best); ++k) {
         if (T(k) * dw < o_.omega_min_rad_s) continue;
         const T here = smoothed_psd(k);
         if (!(here > T(0) && here >= smoothed_psd(k - 1) && here >= smoothed_psd(k + 1))) continue;
@@ -366,7 +369,7 @@ class SeaStateEstimator {
   bool sea_changed(T scale) const noexcept {
     const T dw = bin_width_rad_s();
     T m0_new = T(0), m1_new = T(0), m0_avg = T(0), m1_avg = T(0);
-    for (std::size_t k = 1; k < N / 2; ++k) {
+    for (std::size_t k = first_bin; k < N / 2; ++k) {
       const T w = T(k) * dw;
       if (w < o_.omega_min_rad_s || w > o_.omega_max_rad_s) continue;
       const T w4 = w * w * w * w, noise = o_.sigma2 / T(pi);
