@@ -193,6 +193,22 @@ TEST_CASE("limit --json prints the causal, delayed and non-causal errors, and th
   CHECK_THAT(text.out, Catch::Contains("causal limit"));
 }
 
+TEST_CASE("limit --bias-walk and --scale-error: the sensor's slow errors raise the bound, and bad values are named") {
+  const auto white = nlohmann::json::parse(run_cli("limit --tp 10 --hs 4 --noise-density 60 --no-check --json").out);
+  const auto r = run_cli("limit --tp 10 --hs 4 --noise-density 60 --bias-walk 6.492e-10 --scale-error 1e-3 --no-check --json");
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["sensor"]["bias_random_walk_m2_s5"].get<double>() == 6.492e-10);
+  CHECK(j["sensor"]["scale_floor_rms_m"].get<double>() == Approx(1e-3 * j["signal_rms_m"].get<double>()));
+  CHECK(j["causal_rms_m"].get<double>() > 1.15 * white["causal_rms_m"].get<double>());  // 9.1 → 11.3 mm (docs/limit.md)
+  for (const char* bad : {"--bias-walk -1e-9", "--bias-walk x", "--scale-error 0.5"}) {
+    INFO(bad);
+    const auto b = run_cli(std::string("limit --tp 10 --hs 4 --noise-density 60 --no-check ") + bad);
+    CHECK(b.exit_code == 2);
+    CHECK_THAT(b.err, Catch::Contains(std::string(bad).substr(0, std::string(bad).find(' '))));
+  }
+}
+
 TEST_CASE("limit: a check that fails exits 3 and says why on stderr; the default band follows the peak") {
   // A sharp band edge at 0.8 ωp, untapered: the cepstrum cannot resolve it (limit/wiener.h).
   const auto failed = run_cli("limit --hs 4 --omega-p 0.2513 --band 0.2,3 --edge-taper 0 --sigma2 1.73e-7 --json");

@@ -1,6 +1,7 @@
 // The causal limit: the figures, the FIR check, an independent NumPy/SciPy
 // computation, the ordering of the bounds, and the discretization's direction.
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "limit/from_start.h"
 #include "limit/wiener.h"
@@ -101,6 +102,44 @@ TEST_CASE("limit options are validated with the field and the value") {
   o.fir_rate_hz = 3.0;
   CHECK_THAT(o.validate(), Catch::Contains("fir_rate_hz"));
   CHECK_THROWS_WITH(limit::bias_from_string("linear"), Catch::Contains("linear"));
+}
+
+TEST_CASE("the bias walk: the limit rises with qb, the FIR on the walk's own correlation agrees, the corner has converged") {
+  // realistic-mems' sensor (60 µg/√Hz, 15 µg at 100 s) under Hs 4 m, Tp 10 s.
+  limit::LimitOptions o;
+  o.heave_density = [](double w) { return sea::jonswap(w, 4.0, 2.0 * M_PI / 10.0, 3.3); };
+  o.sigma2 = 1.731e-7;
+  o.log2_points = 20;
+  o.fir_taps = o.fir_taps_max = 4000;
+  const limit::LimitResult white = limit::causal_limit(o);
+  o.bias_random_walk_m2_s5 = 6.492e-10;
+  const limit::LimitResult walk = limit::causal_limit(o);
+  INFO("white " << white.causal_rms_m << " m, with the walk " << walk.causal_rms_m << " m; FIR " << walk.fir.rms_m << " m");
+  CHECK(walk.causal_rms_m > 1.15 * white.causal_rms_m);  // measured: 9.1 → 11.3 mm
+  CHECK(walk.noncausal_rms_m >= white.noncausal_rms_m);
+  // The FIR solves the sampled problem from the Gauss–Markov correlation in closed form, in
+  // the time domain (Levinson, Σh = 0): it cannot beat the factorization, and comes close.
+  REQUIRE(walk.fir.checked);
+  CHECK(walk.fir.rel_diff > -0.005);
+  CHECK(walk.fir.rel_diff < 0.02);
+  CHECK(walk.check == limit::CheckStatus::passed);
+  // A corner four times lower (a walk correlated four times longer) moves it by under 0.5 %.
+  o.walk_corner /= 4.0;
+  o.fir_check = false;
+  CHECK(rel_diff(limit::causal_limit(o).causal_rms_m, walk.causal_rms_m) < 0.005);
+  // The scale error: s·√m0 in quadrature, in every bound.
+  o.walk_corner *= 4.0;
+  o.scale_error = 1e-3;
+  const limit::LimitResult scaled = limit::causal_limit(o);
+  CHECK(scaled.scale_floor_rms_m == Approx(1e-3 * walk.signal_rms_m));
+  CHECK(scaled.causal_rms_m == Approx(std::hypot(walk.causal_rms_m, scaled.scale_floor_rms_m)).epsilon(1e-9));
+  CHECK(scaled.noncausal_rms_m == Approx(std::hypot(walk.noncausal_rms_m, scaled.scale_floor_rms_m)).epsilon(1e-9));
+  // Bad values name themselves.
+  o.bias_random_walk_m2_s5 = -1e-9;
+  CHECK_THAT(o.validate(), Catch::Contains("bias_random_walk_m2_s5") && Catch::Contains("-1e-09"));
+  o.bias_random_walk_m2_s5 = 0.0;
+  o.scale_error = NAN;
+  CHECK_THAT(o.validate(), Catch::Contains("scale_error"));
 }
 
 

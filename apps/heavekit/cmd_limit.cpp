@@ -17,7 +17,7 @@ namespace heavekit::cli {
 
 Command add_limit_command(CLI::App& root) {
   struct Options {
-    double hs = 0.0, gamma = 3.3, delay = 0.0;
+    double hs = 0.0, gamma = 3.3, delay = 0.0, bias_walk = 0.0, scale_error = 0.0;
     std::optional<double> omega_p, tp, sigma2, density;
     std::vector<double> band;
     std::string spectrum = "jonswap", bias = "constant", out;
@@ -39,6 +39,10 @@ Command add_limit_command(CLI::App& root) {
   auto* s2 = app->add_option("--sigma2", o->sigma2, "white noise σn² [(m/s²)²·s], Snn(ω) = σn²")->check(finite_in(1e-14, 10));
   app->add_option("--noise-density", o->density, "white noise as a data-sheet density [µg/√Hz]")->check(finite_in(1e-6, 1e5))->excludes(s2);
   app->add_option("--bias", o->bias, "none | constant | ramp: the bias the estimator must reject")->capture_default_str()->check(CLI::IsMember({"none", "constant", "ramp"}));
+  app->add_option("--bias-walk", o->bias_walk, "the bias's random walk qb [(m/s²)²/s] (15 µg at 100 s: 6.5e-10; core/units.h)")
+      ->capture_default_str()->check(finite_in(0, 1e-3));
+  app->add_option("--scale-error", o->scale_error, "the scale-factor error s (1e-3: 0.1 %); its floor s·√m0 is in every bound")
+      ->capture_default_str()->check(finite_in(0, 0.1));
   app->add_option("--delay", o->delay, "also the error of estimating p(t − D) [s]")->capture_default_str()->check(finite_in(0, 600));
   app->add_option("--fir-taps", o->taps, "first length of the FIR Wiener check (lengthened to 4x while over 5 % above)")->capture_default_str()->check(CLI::Range(16, 20000));
   app->add_option("--fir-rate", o->fir_rate, "sample rate of the FIR check [Hz]: 1, 2, 4, 8 or 16 (below the grid's 16 Hz it cannot judge the limit)")->capture_default_str()->check(CLI::IsMember({1.0, 2.0, 4.0, 8.0, 16.0}));
@@ -75,6 +79,8 @@ Command add_limit_command(CLI::App& root) {
     options.band_high_rad_s = o->band[1];
     options.sigma2 = sigma2;
     options.bias = limit::bias_from_string(o->bias);
+    options.bias_random_walk_m2_s5 = o->bias_walk;
+    options.scale_error = o->scale_error;
     options.delay_s = o->delay;
     options.fir_check = !o->no_check;
     options.fir_taps = o->taps;
@@ -93,7 +99,8 @@ Command add_limit_command(CLI::App& root) {
                      {"signal_rms_m", r.signal_rms_m},
                      {"causal_pct_of_hs", 100.0 * r.causal_rms_m / hs},
                      {"sea", {{"spectrum", o->spectrum}, {"hs_m", hs}, {"omega_p_rad_s", omega_p}, {"gamma", gamma}, {"band_rad_s", o->band}}},
-                     {"sensor", {{"sigma2_m2_s3", sigma2}, {"bias", o->bias}}},
+                     {"sensor", {{"sigma2_m2_s3", sigma2}, {"bias", o->bias}, {"bias_random_walk_m2_s5", o->bias_walk},
+                                 {"scale_error", o->scale_error}, {"scale_floor_rms_m", r.scale_floor_rms_m}}},
                      {"method", "Wiener-Kolmogorov spectral factorization by the folded cepstrum on 2^" +
                                     std::to_string(options.log2_points) + " points over |ω| ≤ " + std::to_string(options.omega_max_rad_s) + " rad/s"},
                      {"parseval_rel_error", r.parseval_rel_error},
@@ -107,7 +114,10 @@ Command add_limit_command(CLI::App& root) {
     j["check"] = {{"status", limit::to_string(r.check)}, {"reason", r.check_reason}};
     std::ostringstream text;
     text << std::setprecision(5) << "sea: " << o->spectrum << " Hs " << hs << " m, ωp " << omega_p << " rad/s, γ " << gamma << ", band "
-         << o->band[0] << "-" << o->band[1] << " rad/s; σn² " << sigma2 << " (m/s²)²·s, bias " << o->bias << "\n"
+         << o->band[0] << "-" << o->band[1] << " rad/s; σn² " << sigma2 << " (m/s²)²·s, bias " << o->bias;
+    if (o->bias_walk > 0.0) text << ", bias walk qb " << o->bias_walk << " (m/s²)²/s";
+    if (o->scale_error > 0.0) text << ", scale error " << o->scale_error << " (floor " << r.scale_floor_rms_m << " m)";
+    text << "\n"
          << "heave RMS            " << r.signal_rms_m << " m\n"
          << "causal limit         " << r.causal_rms_m << " m (" << 100.0 * r.causal_rms_m / hs << " % of Hs)\n"
          << "delayed by " << o->delay << " s" << std::string(o->delay < 10 ? 6 : 5, ' ') << r.delayed_rms_m << " m\n"

@@ -102,6 +102,18 @@ sim::RunOptions EvaluationCli::run_options() const {
   return o;
 }
 
+namespace {
+
+// What the limit's sensor model holds, in words, for the report.
+std::string assumptions(const limit::LimitOptions& o) {
+  std::ostringstream m;
+  m << "the heave spectrum, σn² (quantization included where the sensor has it), an unknown constant bias, a bias walk of qb = "
+    << o.bias_random_walk_m2_s5 << " (m/s²)²/s and a scale error of " << o.scale_error << " (its floor s·√m0)";
+  return m.str();
+}
+
+}  // namespace
+
 void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const std::string& sea) {
   // A check cheap enough for every run: the causal FIR at its first length only (limit/wiener.h).
   options.fir_check = true;
@@ -113,8 +125,10 @@ void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const
                             {"band_rad_s", {options.band_low_rad_s, options.band_high_rad_s}},
                             {"check", {{"status", limit::to_string(lim.check)}, {"reason", lim.check_reason}}},
                             {"fir_check", {{"rms_m", lim.fir.rms_m}, {"taps", lim.fir.taps}, {"rel_diff", lim.fir.rel_diff}}},
-                            {"assumes", "the heave spectrum, σn² and an unknown constant bias; not the bias walk, "
-                                        "scale error or quantization"}};
+                            {"bias_random_walk_m2_s5", options.bias_random_walk_m2_s5},
+                            {"scale_error", options.scale_error},
+                            {"scale_floor_rms_m", lim.scale_floor_rms_m},
+                            {"assumes", assumptions(options)}};
   if (lim.check == limit::CheckStatus::failed) {
     std::cerr << "heavekit: the causal limit failed its check (" << lim.check_reason << "); no multiples of it are reported\n";
     return;

@@ -53,6 +53,10 @@ std::string LimitOptions::validate() const {
   else if (!(omega_max_rad_s >= 2 * band_high_rad_s && std::isfinite(omega_max_rad_s)))
     m << "omega_max_rad_s must be at least twice the band's top " << band_high_rad_s << ", got " << omega_max_rad_s;
   else if (!(sigma2 > 0 && std::isfinite(sigma2))) m << "sigma2 must be finite and > 0, got " << sigma2;
+  else if (!(bias_random_walk_m2_s5 >= 0 && std::isfinite(bias_random_walk_m2_s5)))
+    m << "bias_random_walk_m2_s5 must be finite and >= 0, got " << bias_random_walk_m2_s5;
+  else if (!(walk_corner > 0 && walk_corner <= 0.5)) m << "walk_corner must be in (0, 0.5], got " << walk_corner;
+  else if (!(std::abs(scale_error) < 0.5)) m << "scale_error must be finite and below 0.5 in magnitude, got " << scale_error;
   else if (!(delay_s >= 0 && std::isfinite(delay_s))) m << "delay_s must be finite and >= 0, got " << delay_s;
   else if (!(edge_taper >= 0 && edge_taper <= 0.5)) m << "edge_taper must be in [0, 0.5], got " << edge_taper;
   else if (!(band_high_rad_s * (1 + edge_taper) * 2 <= omega_max_rad_s))
@@ -215,18 +219,20 @@ LimitResult causal_limit(const LimitOptions& o) {
     if (taper > 0.0 && w < lo && w > lo * (1 - taper)) return 0.5 * (1.0 + std::cos(M_PI * (lo - w) / (taper * lo)));
     return 0.0;
   };
-  std::vector<double> omega(N), phi_p(N), phi_aa(N);
+  const double qb = o.bias_random_walk_m2_s5, corner = o.walk_corner * lo;
+  std::vector<double> omega(N), phi_p(N), phi_aa(N), noise(N);
   for (std::size_t j = 0; j < N; ++j) {
     omega[j] = (j < N / 2 ? static_cast<double>(j) : static_cast<double>(j) - static_cast<double>(N)) * dw;
     const double w = std::abs(omega[j]), weight = rolled_off(w);
     phi_p[j] = weight > 0.0 ? weight * M_PI * o.heave_density(w) : 0.0;
-    phi_aa[j] = std::pow(omega[j], 4) * phi_p[j] + o.sigma2;
+    noise[j] = o.sigma2 + qb / (w * w + corner * corner);
+    phi_aa[j] = std::pow(omega[j], 4) * phi_p[j] + noise[j];
   }
   LimitResult r;
   double total = 0.0, noncausal = 0.0;
   for (std::size_t j = 0; j < N; ++j) {
     total += phi_p[j] * dw / (2.0 * M_PI);
-    noncausal += phi_p[j] * o.sigma2 / phi_aa[j] * dw / (2.0 * M_PI);
+    noncausal += phi_p[j] * noise[j] / phi_aa[j] * dw / (2.0 * M_PI);
   }
   // The minimum-phase factor by the folded cepstrum.
   Eigen::FFT<double> fft;
@@ -276,6 +282,10 @@ LimitResult causal_limit(const LimitOptions& o) {
       c.pa[m] = corr_pa[m * stride].real() * to_time;
     }
     c.aa[0] += o.sigma2 * o.fir_rate_hz;  // white noise: per-sample variance σn²·fs
+    // The walk's Gauss–Markov correlation (qb/2ε) e^{−ε|τ|}, exactly: its spectrum's grid
+    // sum would alias its slow tail.
+    if (qb > 0.0)
+      for (std::size_t m = 0; m < longest; ++m) c.aa[m] += qb / (2.0 * corner) * std::exp(-corner * static_cast<double>(m) / o.fir_rate_hz);
     c.p0 = corr_p[0].real() * to_time;
     const int constraints = o.bias == Bias::none ? 0 : (o.bias == Bias::constant ? 1 : 2);
     const auto first = static_cast<std::size_t>(o.fir_taps), most = static_cast<std::size_t>(o.fir_taps_max);
@@ -283,6 +293,11 @@ LimitResult causal_limit(const LimitOptions& o) {
     if (lag > 0) r.delayed_fir = converging_fir(c, lag, first, most, constraints, r.delayed_rms_m);
   }
   judge(r, o);
+  // The scale error's floor, on every bound (after the check, which is of the factorization).
+  r.scale_floor_rms_m = std::abs(o.scale_error) * r.signal_rms_m;
+  const double floor2 = r.scale_floor_rms_m * r.scale_floor_rms_m;
+  for (double* bound : {&r.causal_rms_m, &r.delayed_rms_m, &r.noncausal_rms_m, &r.fir.rms_m, &r.delayed_fir.rms_m})
+    *bound = std::sqrt(*bound * *bound + floor2);  // the FIRs' rel_diff stays the factorization's
   return r;
 }
 

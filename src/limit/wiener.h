@@ -1,10 +1,17 @@
 #pragma once
 // The best any linear heave estimator can do, given the sea's spectrum and the sensor.
 //
-// Observation a(t) = p̈(t) + b + n(t): heave p with one-sided spectrum S(ω) (∫_0^∞ S dω =
-// m0), white noise of density σn² (core/units.h), and an unknown bias b (constant, or a
-// ramp) that the estimator must reject: zero gain at ω = 0 (and zero slope for a ramp).
-// In the two-sided (1/2π)∫ convention Φp = π S(|ω|), Φaa = ω⁴ Φp + σn², Φpa = −ω² Φp.
+// Observation a(t) = p̈(t) + b + w(t) + n(t): heave p with one-sided spectrum S(ω) (∫_0^∞ S dω =
+// m0), white noise of density σn² (core/units.h), an unknown bias b (constant, or a ramp)
+// that the estimator must reject: zero gain at ω = 0 (and zero slope for a ramp), and a bias
+// random walk w of intensity qb (E[(w(t) − w(0))²] = qb·t). In the two-sided (1/2π)∫
+// convention Φp = π S(|ω|), Φaa = ω⁴ Φp + qb/ω² + σn², Φpa = −ω² Φp. The walk's 1/ω² is taken
+// as the Gauss–Markov qb/(ω² + ε²), ε = walk_corner × the band's low edge: a walk with a
+// correlation time 1/ε, long against the heave band (ε = 5e-4 rad/s, 2000 s, for a 0.2 rad/s
+// edge). Hs 4 m, Tp 10 s, 60 µg/√Hz, qb 6.5e-10: 11.03, 11.25, 11.31, 11.33 mm at ε × 16, 4, 1,
+// 1/4: within 0.2 % of the walk's own, from below (docs/limit.md). A scale error s
+// (a ← (1 + s)·a, s unknown) is a floor no linear estimator passes: s·p, so s²·m0 is added to
+// each bound's mean square (the FIR check is of the factorization, without it).
 //
 //   non-causal (Wiener):      E = (1/2π) ∫ Φp σn² / Φaa dω
 //   causal (Wiener-Kolmogorov): Φaa = Ψ Ψ*, Ψ minimum phase; G = Φpa / Ψ*, g(t) its inverse
@@ -53,8 +60,11 @@ struct LimitOptions {
   std::function<double(double)> heave_density;  // one-sided S(ω) [m²·s/rad]
   double band_low_rad_s = 0.2, band_high_rad_s = 3.0;  // S is taken as 0 outside (past the taper)
   double edge_taper = 0.01;    // roll-off outside each edge, as a fraction of its frequency
-  double sigma2 = 1e-6;        // σn² [(m/s²)²·s]
+  double sigma2 = 1e-6;        // σn² [(m/s²)²·s] (quantization q at fs adds q²/(12 fs))
   Bias bias = Bias::constant;
+  double bias_random_walk_m2_s5 = 0.0;  // qb [(m/s²)²/s]
+  double walk_corner = 0.0025;            // ε / band_low_rad_s (see above)
+  double scale_error = 0.0;             // s, the accelerometer's scale-factor error (1e-3: 0.1 %)
   double delay_s = 0.0;        // for the delayed estimate
   int log2_points = 21;        // N = 2^log2_points
   double omega_max_rad_s = 16.0 * 3.14159265358979323846;  // Ω; grid time step π/Ω = 1/16 s
@@ -82,6 +92,7 @@ struct LimitResult {
   double causal_rms_m = 0.0;     // Wiener-Kolmogorov, by spectral factorization
   double delayed_rms_m = 0.0;    // the same, estimating p(t − D)
   double noncausal_rms_m = 0.0;  // Wiener smoother, infinite delay
+  double scale_floor_rms_m = 0.0;  // s·√m0, inside the three above
   double parseval_rel_error = 0.0;  // ∫|g|²dt against (1/2π)∫|G|²dω: the grid's accuracy
   FirCheck fir;                  // the causal FIR, bias constraints included
   FirCheck delayed_fir;          // lag D, when delay_s > 0

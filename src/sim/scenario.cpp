@@ -222,8 +222,13 @@ limit::LimitOptions limit_options(const Scenario& s) {
   o.band_low_rad_s = s.band_low_rad_s();
   o.band_high_rad_s = s.band_high_rad_s();
   o.omega_max_rad_s = limit::grid_omega_max(o.band_high_rad_s, o.edge_taper);
-  o.sigma2 = std::max(s.imu.sigma2_m2_s3, 1e-14);
+  // The scenario's own sensor: white noise and quantization (q²/12 per sample), the bias
+  // walk, the scale error's floor; the constant bias rejected.
+  const double q = s.imu.quantization_m_s2;
+  o.sigma2 = std::max(s.imu.sigma2_m2_s3 + q * q / (12.0 * s.sample_rate_hz), 1e-14);
   o.bias = limit::Bias::constant;
+  o.bias_random_walk_m2_s5 = s.imu.bias_random_walk_m2_s5;
+  o.scale_error = s.imu.scale_error;
   o.fir_check = false;
   o.log2_points = 20;
   return o;

@@ -58,7 +58,8 @@ HeaveTruth heave_truth(const sea::SeaSpectrum& s, const VesselResponse& vessel, 
 design::SpectralSea spectral_sea(const Scenario& s, double drift_m2_s5);
 
 // The causal limit's inputs for the scenario's last sea (after any change): its heave
-// spectrum over the synthesis band, the IMU's σn², a constant bias to reject; no FIR check.
+// spectrum over the synthesis band, the IMU's σn² (with quantization), bias walk and scale
+// error, a constant bias to reject; no FIR check.
 limit::LimitOptions limit_options(const Scenario& s);
 
 // The true heave (and derivatives) and the IMU's samples of it.
