@@ -189,11 +189,11 @@ class SeaStateEstimator {
   T heave_psd(std::size_t k) const noexcept { return heave_[k]; }
 
   void compute_heave_psd() noexcept {
-    const T dw = bin_width_rad_s();
+    const T dw = bin_width_rad_s(), lowest = lowest_heave_rad_s();
     for (std::size_t k = 0; k < N / 2; ++k) {
       const T w = T(k) * dw;
       const T excess = spectrum_[k] - o_.sigma2 / T(pi);
-      heave_[k] = (k < first_bin || w < o_.omega_min_rad_s || !(excess > T(0))) ? T(0) : excess / (w * w * w * w);
+      heave_[k] = (w < lowest || !(excess > T(0))) ? T(0) : excess / (w * w * w * w);
     }
   }
 
@@ -223,9 +223,17 @@ class SeaStateEstimator {
   // length < N: a provisional spectrum of the first `length` samples (mean removed, zero
   // padded), which the first full window replaces; it publishes a settling estimate.
   static constexpr std::size_t all_stages = ~std::size_t(0);
-  // Bins 1 and 2 hold the Hann window's leakage of the bias and its drift: never heave, on
-  // a short window too (N = 256 at 4 Hz puts bin 2 at 0.2 rad/s, above omega_min_rad_s).
-  static constexpr std::size_t first_bin = 3;
+  // The lowest frequency that counts as heave: omega_min_rad_s, and never within three of the
+  // latest window's own resolution bins (2π/(L·dt), L the samples it holds) of zero. There
+  // sit the Hann window's leakage of the bias and its drift, which ÷ ω⁴ would make the
+  // highest peak. A full window of 2048 at 4 Hz puts that at 0.037 rad/s, under the floor;
+  // the first provisional one (64 s) at 0.29 rad/s, and a 256-sample window (a short
+  // record's) there too. Without it a 5 s sea's provisional estimates took that leakage for
+  // a swell: 1.2 m RMS over its first 300 s.
+  T lowest_heave_rad_s() const noexcept {
+    const std::size_t length = window_samples_ ? window_samples_ : N;
+    return std::fmax(o_.omega_min_rad_s, T(3) * T(2) * T(pi) / (T(length) * dt_));
+  }
   enum class Stage : unsigned char { idle, pack, passes, spectra, estimate };
 
   // The window is taken at once (the ring moves on); the rest in stages (advance).
@@ -295,19 +303,19 @@ class SeaStateEstimator {
 
   void estimate(std::size_t length) noexcept {
     // The highest maximum of the heave spectrum within the search band.
-    const T dw = bin_width_rad_s();
+    const T dw = bin_width_rad_s(), lowest = lowest_heave_rad_s();
     std::size_t best = 0;
-    for (std::size_t k = first_bin; k + 1 < N / 2; ++k) {
+    for (std::size_t k = 2; k + 1 < N / 2; ++k) {
       const T w = T(k) * dw;
-      if (w < o_.omega_min_rad_s || w > o_.omega_max_rad_s) continue;
+      if (w < lowest || w > o_.omega_max_rad_s) continue;
       if (smoothed_psd(k) > (best ? smoothed_psd(best) : T(0))) best = k;
     }
-    if (best < first_bin) return hold_calm();
+    if (best < 2) return hold_calm();
     if (o_.peak_choice == PeakChoice::lowest_significant) {
       const T highest_energy = band_energy(T(best) * dw);
       // A distinct system: below 0.7 × the highest peak, with a valley under half its height between.
-      for (std::size_t k = first_bin; T(k) < T(0.7) * T(best); ++k) {
-        if (T(k) * dw < o_.omega_min_rad_s) continue;
+      for (std::size_t k = 2; T(k) < T(0.7) * T(best); ++k) {
+        if (T(k) * dw < lowest) continue;
         const T here = smoothed_psd(k);
         if (!(here > T(0) && here >= smoothed_psd(k - 1) && here >= smoothed_psd(k + 1))) continue;
         T valley = here;
@@ -369,9 +377,10 @@ class SeaStateEstimator {
   bool sea_changed(T scale) const noexcept {
     const T dw = bin_width_rad_s();
     T m0_new = T(0), m1_new = T(0), m0_avg = T(0), m1_avg = T(0);
-    for (std::size_t k = first_bin; k < N / 2; ++k) {
+    const T lowest = lowest_heave_rad_s();
+    for (std::size_t k = 1; k < N / 2; ++k) {
       const T w = T(k) * dw;
-      if (w < o_.omega_min_rad_s || w > o_.omega_max_rad_s) continue;
+      if (w < lowest || w > o_.omega_max_rad_s) continue;
       const T w4 = w * w * w * w, noise = o_.sigma2 / T(pi);
       const T now = std::fmax(scale * power_[k] - noise, T(0)) / w4, avg = std::fmax(spectrum_[k] - noise, T(0)) / w4;
       m0_new += now, m1_new += now * w, m0_avg += avg, m1_avg += avg * w;
