@@ -296,8 +296,9 @@ LimitResult causal_limit(const LimitOptions& o) {
   // The scale error's floor, on every bound (after the check, which is of the factorization).
   r.scale_floor_rms_m = std::abs(o.scale_error) * r.signal_rms_m;
   const double floor2 = r.scale_floor_rms_m * r.scale_floor_rms_m;
-  for (double* bound : {&r.causal_rms_m, &r.delayed_rms_m, &r.noncausal_rms_m, &r.fir.rms_m, &r.delayed_fir.rms_m})
-    *bound = std::sqrt(*bound * *bound + floor2);  // the FIRs' rel_diff stays the factorization's
+  for (double* bound : {&r.causal_rms_m, &r.delayed_rms_m, &r.noncausal_rms_m}) *bound = std::sqrt(*bound * *bound + floor2);
+  for (FirCheck* fir : {&r.fir, &r.delayed_fir})  // their rel_diff stays the factorization's
+    if (fir->checked) fir->rms_m = std::sqrt(fir->rms_m * fir->rms_m + floor2);
   return r;
 }
 

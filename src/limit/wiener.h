@@ -13,7 +13,7 @@
 // (a ← (1 + s)·a, s unknown) is a floor no linear estimator passes: s·p, so s²·m0 is added to
 // each bound's mean square (the FIR check is of the factorization, without it).
 //
-//   non-causal (Wiener):      E = (1/2π) ∫ Φp σn² / Φaa dω
+//   non-causal (Wiener):      E = (1/2π) ∫ Φp Φnn / Φaa dω,   Φnn = qb/(ω² + ε²) + σn²
 //   causal (Wiener-Kolmogorov): Φaa = Ψ Ψ*, Ψ minimum phase; G = Φpa / Ψ*, g(t) its inverse
 //                             transform; E = (1/2π)∫Φp dω − ∫_0^∞ |g|² dt
 //   delayed by D:             E = (1/2π)∫Φp dω − ∫_{−D}^∞ |g|² dt
@@ -63,7 +63,7 @@ struct LimitOptions {
   double sigma2 = 1e-6;        // σn² [(m/s²)²·s] (quantization q at fs adds q²/(12 fs))
   Bias bias = Bias::constant;
   double bias_random_walk_m2_s5 = 0.0;  // qb [(m/s²)²/s]
-  double walk_corner = 0.0025;            // ε / band_low_rad_s (see above)
+  double walk_corner = 0.0025;          // ε / band_low_rad_s (see above)
   double scale_error = 0.0;             // s, the accelerometer's scale-factor error (1e-3: 0.1 %)
   double delay_s = 0.0;        // for the delayed estimate
   int log2_points = 21;        // N = 2^log2_points
