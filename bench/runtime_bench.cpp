@@ -158,3 +158,42 @@ void BM_AdaptiveWithDelayed(benchmark::State& state) {
 BENCHMARK_TEMPLATE(BM_AdaptiveWithDelayed, double)->Iterations(3200000);
 BENCHMARK_TEMPLATE(BM_AdaptiveWithDelayed, float)->Iterations(3200000);
 }  // namespace
+
+#include "heavekit/runtime/heave_observer.h"
+
+namespace {
+// The observer per sample at 100 Hz, amortized over 9 hours of input: its estimator, its
+// spectrum fits and Riccati solves (every 128 s once settled), the time-varying gain from
+// power-on; compare with BM_DiscreteHeaveFilterStep<double>, and see BM_ObserverRedesign.
+template <class T>
+void BM_ObserverStep(benchmark::State& state) {
+  using namespace heavekit::runtime;
+  static HeaveObserver<T> observer{ObserverOptions<T>{}};
+  const auto& input = wave_input();
+  std::size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(observer.step(T(9.80665 + input[k++ & 0xffff])));
+}
+BENCHMARK_TEMPLATE(BM_ObserverStep, double)->Iterations(3200000);
+BENCHMARK_TEMPLATE(BM_ObserverStep, float)->Iterations(3200000);
+
+// One re-design alone: the fit from the cold start (40 evaluations) and the Riccati solve.
+void BM_ObserverRedesign(benchmark::State& state) {
+  using namespace heavekit::runtime;
+  const SeaModel shape = HeaveObserver<double>::jonswap_shape(3.3);
+  SpectrumNodes<64> nodes;
+  nodes.low_rad_s = 0.2, nodes.high_rad_s = 4.0;
+  nodes.count = 64;
+  for (std::size_t i = 0; i < 64; ++i) {
+    const double w = 0.2 * std::pow(20.0, (double(i) + 0.5) / 64.0);
+    nodes.omega[i] = w, nodes.weight[i] = w * std::log(20.0) / 64.0, nodes.target[i] = shape.power(w / 0.7);
+  }
+  SeaModelFitter<64> fitter;
+  ObserverDesignOptions o;
+  o.sigma2 = 1e-6;
+  for (auto _ : state) {
+    const SeaModelFitResult r = fitter.fit(nodes, start_around_peak(0.7, 3.0), SeaModelFitOptions{});
+    benchmark::DoNotOptimize(design_observer(r.model, o));
+  }
+}
+BENCHMARK(BM_ObserverRedesign);
+}  // namespace

@@ -3,7 +3,8 @@
 // tables, replaces the global allocation functions with counting ones, and requires zero
 // heap allocations in coefficient computation, table interpolation, the sea-state
 // estimator (FFTs included), the adaptive filter (with rejected, stuck and spiking samples,
-// gaps and coasting), its delayed output (its re-designs included) and every per-sample step (Drake's LimitMalloc idea). No test
+// gaps and coasting), the observer (its spectrum fits, Riccati solves, bias-step replays and
+// time-varying gain included), its delayed output (its re-designs included) and every per-sample step (Drake's LimitMalloc idea). No test
 // framework: frameworks allocate.
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include "heavekit/runtime/design_table.h"
 #include "heavekit/runtime/adaptive_heave_filter.h"
 #include "heavekit/runtime/delayed_heave.h"
+#include "heavekit/runtime/heave_observer.h"
 #include "heavekit/runtime/sea_state_estimator.h"
 
 namespace {
@@ -55,6 +57,8 @@ bool run_one(const char* name) {
   static runtime::DelayedHeave<T, 384, 128> delayed(delayed_options);  // D = 30 s: 128 slots at 4 Hz
   delayed = runtime::DelayedHeave<T, 384, 128>(delayed_options);
   std::size_t delayed_valid = 0;
+  static runtime::HeaveObserver<T> observer{runtime::ObserverOptions<T>{}};
+  observer = runtime::HeaveObserver<T>(runtime::ObserverOptions<T>{});
   runtime::FilterCoefficients<T> ch = runtime::make_coefficients(runtime::FilterDesign<T>{}, T(0.01), T(0.63));
   runtime::DiscreteHeaveFilter<T> filter_higher;
   runtime::FilterCoefficients<T> c = runtime::make_coefficients(runtime::FilterDesign<T>{}, T(0.01), T(0.63));
@@ -88,6 +92,8 @@ bool run_one(const char* name) {
     const auto late = delayed.step(adaptive, adapted);
     finite = finite && std::isfinite(late.heave_m);
     delayed_valid += !(late.status & runtime::heave_settling);
+    const auto observed = observer.step(a_z);
+    finite = finite && std::isfinite(observed.heave_m) && std::isfinite(observed.heave_rate_m_s);
     const auto adapted_higher = adaptive_higher.step(a_z);
     finite = finite && std::isfinite(adapted_higher.heave_m) && !(adapted_higher.status & runtime::heave_design_refused);
     finite = finite && std::isfinite(filter_higher.step(ch, u).heave_m);
@@ -99,14 +105,16 @@ bool run_one(const char* name) {
   finite = finite && std::isfinite(estimator.omega_p_rad_s()) && std::isfinite(estimator.amplitude_m());
   // At least the step (the stuck sensor's first 200 samples, not yet known to be stuck,
   // are a jump as well).
-  const bool detected = adaptive.bias_steps_detected() >= 1 && adaptive_higher.bias_steps_detected() >= 1;
+  const bool detected = adaptive.bias_steps_detected() >= 1 && adaptive_higher.bias_steps_detected() >= 1 &&
+                        observer.bias_steps_detected() >= 1 && observer.fits() >= 10;
   // The delayed output designed and running for most of the record: valid once the
   // estimator's window is full (about 9 of the record's 33 minutes).
   const bool delayed_ran = delayed.taps() > 0 && delayed_valid > 140000;
   const bool ok = allocations == 0 && finite && filter.finite() && worst < T(100) && detected && delayed_ran;
   std::printf("%s: %s (%ld heap allocations, output bounded by %g m, bias steps detected %zu and %zu, delayed output "
-              "valid for %zu samples with %zu taps)\n", name, ok ? "passed" : "FAILED", allocations, double(worst),
-              adaptive.bias_steps_detected(), adaptive_higher.bias_steps_detected(), delayed_valid, delayed.taps());
+              "valid for %zu samples with %zu taps, observer: %zu fits, %zu steps)\n", name, ok ? "passed" : "FAILED", allocations, double(worst),
+              adaptive.bias_steps_detected(), adaptive_higher.bias_steps_detected(), delayed_valid, delayed.taps(), observer.fits(),
+              observer.bias_steps_detected());
   return ok;
 }
 

@@ -142,6 +142,7 @@ Command add_simulate_command(CLI::App& root) {
     const sim::Scenario s = build(*o);
     sim::RunOptions options = o->evaluation.run_options();
     options.sigma2_m2_s3 = o->design_sigma2 ? *o->design_sigma2 : std::max(s.imu.sigma2_m2_s3, 1e-12);
+    options.bias_walk_m2_s5 = s.imu.bias_random_walk_m2_s5;  // the observer models the sensor's walk
     if (options.adaptive == false) {  // fixed designs for the true heave sea state; adaptive ones start from the defaults
       const sim::HeaveTruth truth = sim::heave_truth(s.sea, s.vessel, s.band_low_rad_s(), s.band_high_rad_s());
       options.nominal_omega_p_rad_s = truth.omega_p_rad_s;

@@ -31,7 +31,7 @@ CLI::Validator finite_in(double lo, double hi) {
 }
 
 void EvaluationCli::add_to(CLI::App& app, const std::string& series_flag) {
-  app.add_option("--filters", filters, "comma-separated families: standard, lead-lag, zero-displacement, pole-zero, and each with spectral- (spectral-pole-zero: the variant for the spectrum-weighted error), and higher-order")
+  app.add_option("--filters", filters, "comma-separated families: standard, lead-lag, zero-displacement, pole-zero, and each with spectral- (spectral-pole-zero: the variant for the spectrum-weighted error), higher-order, and observer (the Kalman observer of the measured spectrum)")
       ->capture_default_str();
   auto* fixed_flag = app.add_flag("--fixed", fixed, "fixed designs at the nominal sea state (no adaptation)");
   app.add_flag("--adaptive", "adapt the designs to the estimated sea state (the default)")->excludes(fixed_flag);
@@ -71,6 +71,11 @@ sim::RunOptions EvaluationCli::run_options() const {
   sim::RunOptions o;
   o.families.clear();
   for (const std::string& name : split_comma_list(filters, "--filters")) {
+    if (name == "observer") {
+      if (o.observer) throw std::invalid_argument("--filters names 'observer' twice");
+      o.observer = true;
+      continue;
+    }
     if (name == "higher-order") {
       if (o.higher_order) throw std::invalid_argument("--filters names 'higher-order' twice");
       o.higher_order = true;

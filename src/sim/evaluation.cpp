@@ -6,11 +6,12 @@
 
 #include "codegen/table_reader.h"
 #include "heavekit/runtime/delayed_heave.h"
+#include "heavekit/runtime/heave_observer.h"
 
 namespace heavekit::sim {
 
 std::string RunOptions::validate() const {
-  if (families.empty() && spectral_families.empty() && !higher_order) return "filters: at least one family is needed";
+  if (families.empty() && spectral_families.empty() && !higher_order && !observer) return "filters: at least one family is needed";
   if (!(sigma2_m2_s3 > 0.0 && sigma2_m2_s3 < 1.0)) return "sigma2 must be in (0, 1) (m/s²)²·s, got " + std::to_string(sigma2_m2_s3);
   if (!(nominal_omega_p_rad_s > 0.0 && nominal_omega_p_rad_s < 10.0))
     return "omega_p_rad_s must be in (0, 10) rad/s, got " + std::to_string(nominal_omega_p_rad_s);
@@ -28,29 +29,13 @@ std::string RunOptions::validate() const {
 namespace {
 
 template <std::size_t N>
-FilterRun run_one(const runtime::DesignTableView& table, const std::vector<double>& a, double rate, const RunOptions& o,
-                  Family family, bool spectral, bool higher_order) {
-  runtime::AdaptiveOptions<double> ao;
-  ao.spectral = spectral;
-  ao.sample_rate_hz = rate;
-  ao.gravity_m_s2 = o.gravity_m_s2;
-  ao.family = higher_order ? runtime::FilterFamily::higher_order : codegen::runtime_family(family);
-  ao.sigma2 = o.sigma2_m2_s3;
-  ao.adapt = o.adaptive;
-  ao.sea.default_omega_p_rad_s = o.nominal_omega_p_rad_s;
-  ao.sea.default_amplitude_m = o.nominal_amplitude_m;
-  // Shorter windows (for short records) keep the default's proportions: 16 spectra per
-  // window, averaging and smoothing time constants scaled with the window.
-  ao.sea.update_every = N / 16;
-  ao.sea.spectrum_time_constant_s *= double(N) / 2048.0;
-  ao.sea.estimate_time_constant_s *= double(N) / 2048.0;
-  ao.settling_cycles = o.settling_cycles;
-  ao.transients.enabled = ao.bias_steps.enabled = o.transient_correction;
-  auto filter = std::make_unique<runtime::AdaptiveHeaveFilter<double, N>>(table, ao);
-  FilterRun r;
-  r.family = family;
-  r.spectral = spectral;
-  r.higher_order = higher_order;
+double cutoff_of(const runtime::AdaptiveHeaveFilter<double, N>& f) { return f.design().omega_c_rad_s; }
+template <std::size_t N>
+double cutoff_of(const runtime::HeaveObserver<double, N>&) { return NAN; }  // no cutoff: a Kalman gain
+
+// Every sample through `filter` (and the delayed outputs beside it), recorded.
+template <class Filter>
+void record(Filter& filter, const std::vector<double>& a, double rate, const RunOptions& o, FilterRun& r) {
   r.heave_m.resize(a.size());
   r.status.resize(a.size());
   r.omega_p_rad_s.resize(a.size());
@@ -65,9 +50,9 @@ FilterRun run_one(const runtime::DesignTableView& table, const std::vector<doubl
     r.delayed.push_back({d, std::vector<double>(a.size(), NAN), std::vector<unsigned>(a.size(), runtime::heave_settling)});
   }
   for (std::size_t k = 0; k < a.size(); ++k) {
-    const auto out = filter->step(a[k]);
+    const auto out = filter.step(a[k]);
     for (std::size_t i = 0; i < delayed.size(); ++i) {
-      const runtime::DelayedOutput<double> late = delayed[i]->step(*filter, out);
+      const runtime::DelayedOutput<double> late = delayed[i]->step(filter, out);
       const long at = static_cast<long>(k) - std::lround(delayed[i]->delay_s() * rate);
       if (at < 0) continue;
       r.delayed[i].heave_m[static_cast<std::size_t>(at)] = late.heave_m;
@@ -75,12 +60,62 @@ FilterRun run_one(const runtime::DesignTableView& table, const std::vector<doubl
     }
     r.heave_m[k] = out.heave_m;
     r.status[k] = out.status;
-    r.omega_p_rad_s[k] = static_cast<float>(filter->omega_p_rad_s());
-    r.amplitude_m[k] = static_cast<float>(filter->amplitude_m());
-    r.omega_c_rad_s[k] = static_cast<float>(filter->design().omega_c_rad_s);
+    r.omega_p_rad_s[k] = static_cast<float>(filter.omega_p_rad_s());
+    r.amplitude_m[k] = static_cast<float>(filter.amplitude_m());
+    r.omega_c_rad_s[k] = static_cast<float>(cutoff_of(filter));
   }
-  r.rejected_samples = filter->rejected_samples();
-  r.bias_steps_detected = filter->bias_steps_detected();
+  r.rejected_samples = filter.rejected_samples();
+  r.bias_steps_detected = filter.bias_steps_detected();
+}
+
+template <class Options>
+void shorter_window_proportions(Options& ao, std::size_t N) {
+  // Shorter windows (for short records) keep the default's proportions: 16 spectra per
+  // window, averaging and smoothing time constants scaled with the window.
+  ao.sea.update_every = N / 16;
+  ao.sea.spectrum_time_constant_s *= double(N) / 2048.0;
+  ao.sea.estimate_time_constant_s *= double(N) / 2048.0;
+}
+
+template <std::size_t N>
+FilterRun run_one(const runtime::DesignTableView& table, const std::vector<double>& a, double rate, const RunOptions& o,
+                  Family family, bool spectral, bool higher_order) {
+  runtime::AdaptiveOptions<double> ao;
+  ao.spectral = spectral;
+  ao.sample_rate_hz = rate;
+  ao.gravity_m_s2 = o.gravity_m_s2;
+  ao.family = higher_order ? runtime::FilterFamily::higher_order : codegen::runtime_family(family);
+  ao.sigma2 = o.sigma2_m2_s3;
+  ao.adapt = o.adaptive;
+  ao.sea.default_omega_p_rad_s = o.nominal_omega_p_rad_s;
+  ao.sea.default_amplitude_m = o.nominal_amplitude_m;
+  shorter_window_proportions(ao, N);
+  ao.settling_cycles = o.settling_cycles;
+  ao.transients.enabled = ao.bias_steps.enabled = o.transient_correction;
+  auto filter = std::make_unique<runtime::AdaptiveHeaveFilter<double, N>>(table, ao);
+  FilterRun r;
+  r.family = family;
+  r.spectral = spectral;
+  r.higher_order = higher_order;
+  record(*filter, a, rate, o, r);
+  return r;
+}
+
+template <std::size_t N>
+FilterRun run_observer(const std::vector<double>& a, double rate, const RunOptions& o) {
+  runtime::ObserverOptions<double> ao;
+  ao.sample_rate_hz = rate;
+  ao.gravity_m_s2 = o.gravity_m_s2;
+  ao.sigma2 = o.sigma2_m2_s3;
+  ao.bias_walk_m2_s5 = o.bias_walk_m2_s5;
+  ao.default_omega_p_rad_s = o.nominal_omega_p_rad_s;
+  ao.default_amplitude_m = o.nominal_amplitude_m;
+  shorter_window_proportions(ao, N);
+  ao.bias_steps.enabled = o.transient_correction;
+  auto filter = std::make_unique<runtime::HeaveObserver<double, N>>(ao);
+  FilterRun r;
+  r.observer = true;
+  record(*filter, a, rate, o, r);
   return r;
 }
 
@@ -137,6 +172,12 @@ std::vector<FilterRun> run_filters(const runtime::DesignTableView& table, const 
   for (Family f : o.families) run(f, false, false);
   for (Family f : o.spectral_families) run(f, true, false);
   if (o.higher_order) run(Family::pole_zero, false, true);
+  if (o.observer) switch (o.estimator_window) {
+      case 256: runs.push_back(run_observer<256>(a, rate, o)); break;
+      case 512: runs.push_back(run_observer<512>(a, rate, o)); break;
+      case 1024: runs.push_back(run_observer<1024>(a, rate, o)); break;
+      default: runs.push_back(run_observer<2048>(a, rate, o)); break;
+    }
   return runs;
 }
 

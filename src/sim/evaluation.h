@@ -14,6 +14,8 @@ struct RunOptions {
   std::vector<Family> families{std::begin(all_families), std::end(all_families)};
   std::vector<Family> spectral_families;  // the spectral variants to run as well (tables' spectral_* columns)
   bool higher_order = false;              // the higher-order family too (the table view's higher_order table)
+  bool observer = false;                  // the Kalman observer of the measured spectrum (runtime/heave_observer.h)
+  double bias_walk_m2_s5 = 0.0;           // the sensor's qb, for the observer's model
   bool adaptive = true;                 // false: fixed designs at the nominal sea state
   double sigma2_m2_s3 = 1e-4;           // the σn² the design assumes (the data sheet's)
   double nominal_omega_p_rad_s = 0.63;  // the fixed design's sea state, and the estimator's start
@@ -39,7 +41,9 @@ struct FilterRun {
   Family family = Family::standard;
   bool spectral = false;
   bool higher_order = false;  // then `family` is meaningless
+  bool observer = false;      // and so then
   std::string name() const {
+    if (observer) return "observer";
     return higher_order ? "higher_order" : (spectral ? "spectral_" : "") + std::string(json_name(family));
   }
   std::vector<double> heave_m;

@@ -117,9 +117,10 @@ class DelayedHeave {
   }
 
   // After each AdaptiveHeaveFilter::step, with what it returned.
-  template <std::size_t N>
-  DelayedOutput<T> step(const AdaptiveHeaveFilter<T, N>& filter, const AdaptiveOutput<T>& now) noexcept {
-    const SeaStateEstimator<T, N>& sea = filter.sea_state_estimator();
+  // Filter: AdaptiveHeaveFilter or HeaveObserver (the same accessors).
+  template <class Filter>
+  DelayedOutput<T> step(const Filter& filter, const AdaptiveOutput<T>& now) noexcept {
+    const auto& sea = filter.sea_state_estimator();
     if (!configured_) configure(sea.decimation(), filter.options().sample_rate_hz);
     const long n = long(inputs_++);
     if (now.status & heave_gap) last_gap_ = long(sea.decimated_count());  // the f it enters

@@ -1,0 +1,158 @@
+// The observer family (runtime/heave_observer.h): its fit, its Riccati solve and its steady
+// error against independent references (the plain Riccati recursion, the design side's
+// Wiener limit of the same model), and its scores on simulated seas against the causal limit
+// and the higher order.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <memory>
+
+#include "../tables/heave_higher_order.hpp"
+#include "../tables/heave_tables.hpp"
+#include "heavekit/runtime/heave_observer.h"
+#include "limit/wiener.h"
+#include "sim/evaluation.h"
+#include "sim/events.h"
+#include "sim/scenario.h"
+
+using namespace heavekit;
+
+namespace {
+
+double jonswap_phi(double w, double gamma) {  // π S at ωp = 1, as heave_observer.h fits it
+  const double sigma = w <= 1.0 ? 0.07 : 0.09, r = std::exp(-(w - 1.0) * (w - 1.0) / (2.0 * sigma * sigma));
+  return M_PI * std::pow(w, -5.0) * std::exp(-1.25 / std::pow(w, 4.0)) * std::pow(gamma, r);
+}
+
+}  // namespace
+
+TEST_CASE("the runtime fit follows a JONSWAP spectrum over its flanks and tail, for γ 1 to 7") {
+  for (double gamma : {1.0, 3.3, 7.0}) {
+    const runtime::SeaModel m = runtime::HeaveObserver<double>::jonswap_shape(gamma);
+    // The fit is in log (sea_model_fit.h): the flanks count as much as the peak.
+    double log_error = 0.0, weights = 0.0, m0_fit = 0.0, m0 = 0.0;
+    for (double w = 0.7; w < 4.0; w *= 1.01) {
+      const double t = jonswap_phi(w, gamma), f = m.power(w), dw = 0.01 * w;
+      log_error += dw * std::pow(std::log(f / t), 2.0), weights += dw, m0_fit += dw * f, m0 += dw * t;
+    }
+    INFO("γ " << gamma);
+    WARN("γ " << gamma << ": RMS log error " << std::sqrt(log_error / weights));
+    CHECK(std::sqrt(log_error / weights) < 0.3);
+    CHECK(m0_fit / m0 == Approx(1.0).margin(0.05));
+    CHECK(m.power(3.0) / jonswap_phi(3.0, gamma) == Approx(1.0).margin(0.3));  // the tail, where a pure peak fit fails
+  }
+}
+
+TEST_CASE("the doubling Riccati solve agrees with the plain recursion, and the steady error with the Wiener limit of the model") {
+  const runtime::SeaModel shape = runtime::HeaveObserver<double>::jonswap_shape(3.3);
+  runtime::SeaModel m = shape;
+  for (int k = 0; k < runtime::SeaModel::pairs; ++k) m.log_omega[k] += std::log(0.63);
+  m.log_omega_zero += std::log(0.63);
+  runtime::ObserverDesignOptions o;
+  o.sample_rate_hz = 20.0;  // the plain recursion needs as many steps as the slowest mode has samples
+  o.sigma2 = 1e-6;
+  o.bias_walk_m2_s5 = 1e-8;
+  const runtime::ObserverDesign d = runtime::design_observer(m, o);
+  REQUIRE(d.valid);
+  CHECK(d.riccati_iterations < 40);
+  runtime::ObserverDesign::Square P = d.Qd;
+  for (int k = 0; k < 200000; ++k) {  // P ← Φ (P − P Hᵀ H P / (H P Hᵀ + R)) Φᵀ + Qd
+    const auto PH = P * runtime::transpose(d.H);
+    const double s = (d.H * PH)(0, 0) + d.R;
+    P = d.Phi * (P + (-1.0 / s) * (PH * runtime::transpose(PH))) * runtime::transpose(d.Phi) + d.Qd;
+    runtime::symmetrize(P);
+  }
+  const auto PH = P * runtime::transpose(d.H);
+  const double s = (d.H * PH)(0, 0) + d.R;
+  for (std::size_t i = 0; i < runtime::ObserverDesign::states; ++i) CHECK(PH(i, 0) / s == Approx(d.K(i, 0)).epsilon(1e-3).margin(1e-12));
+
+  // The Kalman filter is the optimal causal estimator for its model: its own steady error is
+  // the Wiener-Kolmogorov limit of |F|² (limit/wiener.h, by spectral factorization).
+  runtime::ObserverDesignOptions fast = o;
+  fast.sample_rate_hz = 100.0;
+  fast.bias_walk_m2_s5 = 1e-14;  // the limit's bias: constant
+  const runtime::ObserverDesign d100 = runtime::design_observer(m, fast);
+  REQUIRE(d100.valid);
+  limit::LimitOptions lim;
+  lim.heave_density = [m](double w) { return m.power(w) / M_PI; };
+  lim.band_low_rad_s = 0.05, lim.band_high_rad_s = 12.0, lim.edge_taper = 0.0;
+  lim.sigma2 = fast.sigma2;
+  lim.fir_check = false;
+  const double wiener = limit::causal_limit(lim).causal_rms_m;
+  WARN("Kalman steady 1σ " << d100.heave_sd_m << " m, Wiener limit of its model " << wiener << " m");
+  // 8.2 % above it, measured: the sampled filter (100 Hz) against the continuous limit, and
+  // the walk against a constant bias, are two candidates not yet separated (docs/observer.md).
+  CHECK(d100.heave_sd_m >= 0.99 * wiener);
+  CHECK(d100.heave_sd_m == Approx(wiener).epsilon(0.10));
+}
+
+namespace {
+
+struct ObserverScore {
+  double observer_m = 0.0, higher_order_m = 0.0, limit_m = 0.0;
+};
+
+ObserverScore score_against_limit(const std::string& name) {
+  const sim::Scenario scenario = sim::scenario(name);
+  const sim::Trial trial = sim::run_trial(scenario);
+  sim::RunOptions o;
+  o.sigma2_m2_s3 = scenario.imu.sigma2_m2_s3;
+  o.bias_walk_m2_s5 = scenario.imu.bias_random_walk_m2_s5;
+  o.families = {};
+  o.higher_order = true;
+  o.observer = true;
+  const runtime::DesignTableView view = runtime::view_with_higher_order<tables::Table, tables::higher_order::Table>();
+  const auto runs = sim::run_filters(view, trial.accelerometer_m_s2, scenario.sample_rate_hz, o);
+  REQUIRE(runs.size() == 2);
+  REQUIRE(runs[1].name() == "observer");
+  const sim::Window window = sim::fixed_window(sim::events_of(scenario), scenario.duration_s);
+  ObserverScore s;
+  s.higher_order_m = sim::rms_over(runs[0].heave_m, trial.truth.heave_m, scenario.sample_rate_hz, window, true);
+  s.observer_m = sim::rms_over(runs[1].heave_m, trial.truth.heave_m, scenario.sample_rate_hz, window, true);
+  s.limit_m = limit::causal_limit(sim::limit_options(scenario)).causal_rms_m;
+  for (double h : runs[1].heave_m) REQUIRE(std::isfinite(h));
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("the observer beats the higher order on a JONSWAP sea and on a bimodal one, near the causal limit") {
+  // Measured (docs/observer.md): constant-bias 1.53×, bimodal 1.24×, wind-sea 1.31× the limit.
+  for (const char* name : {"constant-bias", "bimodal", "wind-sea"}) {
+    const ObserverScore s = score_against_limit(name);
+    WARN(name << ": observer " << s.observer_m / s.limit_m << "× the limit, higher order " << s.higher_order_m / s.limit_m << "×");
+    INFO(name);
+    CHECK(s.observer_m < s.higher_order_m);
+    CHECK(s.observer_m < 1.7 * s.limit_m);
+  }
+}
+
+TEST_CASE("the observer in float follows the double one, rides out a gap and NaNs, and reports them") {
+  const sim::Scenario scenario = sim::scenario("constant-bias");
+  const sim::Trial trial = sim::run_trial(scenario);
+  runtime::ObserverOptions<double> od;
+  od.sigma2 = scenario.imu.sigma2_m2_s3;
+  runtime::ObserverOptions<float> of;
+  of.sigma2 = float(od.sigma2);
+  auto d = std::make_unique<runtime::HeaveObserver<double>>(od);
+  auto f = std::make_unique<runtime::HeaveObserver<float>>(of);
+  double diff = 0.0, signal = 0.0;
+  std::size_t n = 0, gap_flags = 0, rejected_flags = 0;
+  for (std::size_t k = 0; k < trial.accelerometer_m_s2.size(); ++k) {
+    double a = trial.accelerometer_m_s2[k];
+    if (k >= 120000 && k < 120300) a = NAN;  // a 3-s gap at 1200 s
+    const auto x = d->step(a);
+    const auto y = f->step(float(a));
+    REQUIRE(std::isfinite(x.heave_m));
+    REQUIRE(std::isfinite(y.heave_m));
+    gap_flags += (x.status & runtime::heave_gap) != 0;
+    rejected_flags += (y.status & runtime::heave_sample_rejected) != 0;
+    if (k > 60000) diff += (x.heave_m - y.heave_m) * (x.heave_m - y.heave_m), signal += x.heave_m * x.heave_m, ++n;
+  }
+  CHECK(gap_flags >= 200);  // beyond the 100 samples of gap_limit_samples
+  CHECK(gap_flags <= 220);
+  CHECK(rejected_flags >= 300);
+  CHECK(rejected_flags <= 320);
+  WARN("float against double: " << std::sqrt(diff / n) << " m RMS over " << n / 100.0 << " s");
+  CHECK(std::sqrt(diff / n) < 0.01);
+  CHECK(d->fit_error() < 0.5);
+}
