@@ -9,6 +9,7 @@ add_executable(heavekit
   heavekit/cmd_simulate.cpp
   heavekit/cmd_replay.cpp
   heavekit/cmd_limit.cpp
+  heavekit/cmd_observe.cpp
   heavekit/evaluation_cli.cpp
   heavekit/design_options_cli.cpp
   heavekit/filter_options.cpp

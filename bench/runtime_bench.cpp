@@ -179,7 +179,7 @@ BENCHMARK_TEMPLATE(BM_ObserverStep, float)->Iterations(3200000);
 // One re-design alone: the fit from the cold start (40 evaluations) and the Riccati solve.
 void BM_ObserverRedesign(benchmark::State& state) {
   using namespace heavekit::runtime;
-  const SeaModel shape = HeaveObserver<double>::jonswap_shape(3.3);
+  const SeaModel shape = jonswap_shape(3.3);
   SpectrumNodes<64> nodes;
   nodes.low_rad_s = 0.2, nodes.high_rad_s = 4.0;
   nodes.count = 64;

@@ -26,6 +26,7 @@ add_library(heavekit_design STATIC
   design/higher_order.cpp
   limit/wiener.cpp
   limit/from_start.cpp
+  limit/observer_check.cpp
   codegen/design_json.cpp
   design/ipopt_solver.cpp
   io/sha256.cpp

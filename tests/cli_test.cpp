@@ -193,6 +193,23 @@ TEST_CASE("limit --json prints the causal, delayed and non-causal errors, and th
   CHECK_THAT(text.out, Catch::Contains("causal limit"));
 }
 
+TEST_CASE("observe --json: the observer for a sea near its causal limit, a model error's cost, and bad input named") {
+  const auto r = run_cli("observe --hs 6 --omega-p 0.63 --band 0.2,3 --sigma2 1e-6 --json");
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  // The same limit `limit` reports; the observer within 25 % of it (measured 1.17×).
+  CHECK(j["causal_limit_rms_m"].get<double>() == Approx(0.01958).epsilon(0.01));
+  CHECK(j["rms_over_causal_limit"].get<double>() > 1.0);
+  CHECK(j["rms_over_causal_limit"].get<double>() < 1.25);
+  CHECK(j["model"]["pairs"].size() == 5);
+  CHECK(j["kalman"]["gain"].size() == 13);
+  const auto high = nlohmann::json::parse(run_cli("observe --hs 6 --omega-p 0.63 --band 0.2,3 --sigma2 1e-6 --peak-error 0.1 --json").out);
+  CHECK(high["rms_over_causal_limit"].get<double>() > 1.5 * j["rms_over_causal_limit"].get<double>());  // measured 2.07×
+  const auto bad = run_cli("observe --hs 6 --tp 10 --sigma2 1e-6 --peak-error 3");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.err, Catch::Contains("--peak-error"));
+}
+
 TEST_CASE("limit --bias-walk and --scale-error: the sensor's slow errors raise the bound, and bad values are named") {
   const auto white = nlohmann::json::parse(run_cli("limit --tp 10 --hs 4 --noise-density 60 --no-check --json").out);
   const auto r = run_cli("limit --tp 10 --hs 4 --noise-density 60 --bias-walk 6.492e-10 --scale-error 1e-3 --no-check --json");

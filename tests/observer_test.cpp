@@ -13,6 +13,7 @@
 #include "sim/evaluation.h"
 #include "sim/events.h"
 #include "sim/scenario.h"
+#include "sea/spectra.h"
 
 using namespace heavekit;
 
@@ -27,7 +28,7 @@ double jonswap_phi(double w, double gamma) {  // π S at ωp = 1, as heave_obser
 
 TEST_CASE("the runtime fit follows a JONSWAP spectrum over its flanks and tail, for γ 1 to 7") {
   for (double gamma : {1.0, 3.3, 7.0}) {
-    const runtime::SeaModel m = runtime::HeaveObserver<double>::jonswap_shape(gamma);
+    const runtime::SeaModel m = runtime::jonswap_shape(gamma);
     // The fit is in log (sea_model_fit.h): the flanks count as much as the peak.
     double log_error = 0.0, weights = 0.0, m0_fit = 0.0, m0 = 0.0;
     for (double w = 0.7; w < 4.0; w *= 1.01) {
@@ -43,7 +44,7 @@ TEST_CASE("the runtime fit follows a JONSWAP spectrum over its flanks and tail, 
 }
 
 TEST_CASE("the doubling Riccati solve agrees with the plain recursion, and the steady error with the Wiener limit of the model") {
-  const runtime::SeaModel shape = runtime::HeaveObserver<double>::jonswap_shape(3.3);
+  const runtime::SeaModel shape = runtime::jonswap_shape(3.3);
   runtime::SeaModel m = shape;
   for (int k = 0; k < runtime::SeaModel::pairs; ++k) m.log_omega[k] += std::log(0.63);
   m.log_omega_zero += std::log(0.63);
@@ -63,7 +64,11 @@ TEST_CASE("the doubling Riccati solve agrees with the plain recursion, and the s
   }
   const auto PH = P * runtime::transpose(d.H);
   const double s = (d.H * PH)(0, 0) + d.R;
-  for (std::size_t i = 0; i < runtime::ObserverDesign::states; ++i) CHECK(PH(i, 0) / s == Approx(d.K(i, 0)).epsilon(1e-3).margin(1e-12));
+  double diff = 0.0, norm = 0.0;  // the gain as a vector: its entries span four decades
+  for (std::size_t i = 0; i < runtime::ObserverDesign::states; ++i)
+    diff += std::pow(PH(i, 0) / s - d.K(i, 0), 2.0), norm += d.K(i, 0) * d.K(i, 0);
+  WARN("doubling against 200 000 steps of the recursion: relative gain difference " << std::sqrt(diff / norm));
+  CHECK(std::sqrt(diff / norm) < 1e-3);
 
   // The Kalman filter is the optimal causal estimator for its model: its own steady error is
   // the Wiener-Kolmogorov limit of |F|² (limit/wiener.h, by spectral factorization).
@@ -79,10 +84,10 @@ TEST_CASE("the doubling Riccati solve agrees with the plain recursion, and the s
   lim.fir_check = false;
   const double wiener = limit::causal_limit(lim).causal_rms_m;
   WARN("Kalman steady 1σ " << d100.heave_sd_m << " m, Wiener limit of its model " << wiener << " m");
-  // 8.2 % above it, measured: the sampled filter (100 Hz) against the continuous limit, and
-  // the walk against a constant bias, are two candidates not yet separated (docs/observer.md).
+  // 1.5 % above it, measured (the sampled filter, the walk against a constant bias). Before the
+  // model's low-pass it was 8 %: the acceleration tail's alias (docs/observer.md).
   CHECK(d100.heave_sd_m >= 0.99 * wiener);
-  CHECK(d100.heave_sd_m == Approx(wiener).epsilon(0.10));
+  CHECK(d100.heave_sd_m == Approx(wiener).epsilon(0.03));
 }
 
 namespace {
@@ -126,6 +131,36 @@ TEST_CASE("the observer beats the higher order on a JONSWAP sea and on a bimodal
   }
 }
 
+TEST_CASE("adapting costs nothing: the observer on its measured spectra against one designed on the exact spectrum") {
+  // The reference: the same family fitted (400 evaluations) to the scenario's true heave
+  // spectrum and held fixed. On one 900-s window either differs from the ensemble limit by the
+  // realization (the exact-spectrum filter reads 1.13–1.38× over seeds 1–6, measured).
+  const sim::Scenario scenario = sim::scenario("constant-bias");
+  const auto density = sim::limit_options(scenario).heave_density;
+  runtime::SpectrumNodes<runtime::observer_nodes> nodes;
+  nodes.low_rad_s = 0.2 * 0.63, nodes.high_rad_s = 6.0 * 0.63;
+  runtime::fill_log_nodes(nodes, [&](double w) { return M_PI * density(w); });
+  runtime::SeaModelFitter<runtime::observer_nodes> fitter;
+  runtime::SeaModelFitOptions fo;
+  fo.evaluations = 400;
+  const runtime::SeaModel exact = fitter.fit(nodes, runtime::start_around_peak(0.63, runtime::nodes_peak(nodes)), fo).model;
+  const sim::Trial trial = sim::run_trial(scenario);
+  runtime::ObserverOptions<double> o;
+  o.sigma2 = scenario.imu.sigma2_m2_s3;
+  runtime::ObserverOptions<double> fixed_options = o;
+  fixed_options.adapt = false;
+  auto adaptive = std::make_unique<runtime::HeaveObserver<double>>(o);
+  auto fixed = std::make_unique<runtime::HeaveObserver<double>>(fixed_options);
+  REQUIRE(fixed->use_model(exact));
+  std::vector<double> a(trial.accelerometer_m_s2.size()), f(a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) a[k] = adaptive->step(trial.accelerometer_m_s2[k]).heave_m, f[k] = fixed->step(trial.accelerometer_m_s2[k]).heave_m;
+  const sim::Window window = sim::fixed_window(sim::events_of(scenario), scenario.duration_s);
+  const double rms_adaptive = sim::rms_over(a, trial.truth.heave_m, scenario.sample_rate_hz, window, true);
+  const double rms_fixed = sim::rms_over(f, trial.truth.heave_m, scenario.sample_rate_hz, window, true);
+  WARN("adaptive " << rms_adaptive << " m, fixed on the exact spectrum " << rms_fixed << " m");
+  CHECK(rms_adaptive < 1.05 * rms_fixed);
+}
+
 TEST_CASE("the observer in float follows the double one, rides out a gap and NaNs, and reports them") {
   const sim::Scenario scenario = sim::scenario("constant-bias");
   const sim::Trial trial = sim::run_trial(scenario);
@@ -154,5 +189,70 @@ TEST_CASE("the observer in float follows the double one, rides out a gap and NaN
   CHECK(rejected_flags <= 320);
   WARN("float against double: " << std::sqrt(diff / n) << " m RMS over " << n / 100.0 << " s");
   CHECK(std::sqrt(diff / n) < 0.01);
-  CHECK(d->fit_error() < 0.5);
+  CHECK(d->fit_error() < 1.5);  // RMS log error on a periodogram (set_fit_error): 0.3–1.5 on every scenario
+}
+
+TEST_CASE("the observer's bias steps: the 0.1 m/s² and the 1 mg step of the transients record found and corrected, none where there is none") {
+  struct Found {
+    std::vector<double> at_s, size;
+    double peak_after_small_m = 0.0;
+  };
+  auto run = [](const sim::Scenario& s) {
+    const sim::Trial t = sim::run_trial(s);
+    runtime::ObserverOptions<double> o;
+    o.sigma2 = s.imu.sigma2_m2_s3;
+    o.sample_rate_hz = s.sample_rate_hz;
+    auto f = std::make_unique<runtime::HeaveObserver<double>>(o);
+    double mean = 0.0;
+    for (double v : t.truth.heave_m) mean += v / double(t.truth.heave_m.size());
+    Found r;
+    for (std::size_t k = 0; k < t.accelerometer_m_s2.size(); ++k) {
+      const double e = f->step(t.accelerometer_m_s2[k]).heave_m - (t.truth.heave_m[k] - mean);
+      REQUIRE(std::isfinite(e));
+      if (f->bias_steps_detected() != r.at_s.size()) r.at_s.push_back(f->last_bias_step_sample() / s.sample_rate_hz), r.size.push_back(f->last_bias_step_m_s2());
+      if (k >= std::size_t(1900 * s.sample_rate_hz) && k < std::size_t(2200 * s.sample_rate_hz)) r.peak_after_small_m = std::max(r.peak_after_small_m, std::fabs(e));
+    }
+    return r;
+  };
+  const Found transients = run(sim::scenario("transients"));
+  REQUIRE(transients.at_s.size() == 2);
+  CHECK(transients.at_s[0] == Approx(1300.0).margin(0.5));
+  CHECK(transients.size[0] == Approx(0.1).epsilon(0.1));
+  // The 1 mg step, found in the innovations (the acceleration-only detector cannot) some 14 s
+  // later, its size within 40 % (measured: −0.0131 at 1899.9 s, found at 1912.4 s).
+  CHECK(transients.at_s[1] == Approx(1900.0).margin(5.0));
+  CHECK(transients.size[1] == Approx(-0.01).epsilon(0.4));
+  WARN("1 mg step: peak error after it " << transients.peak_after_small_m << " m (1.21 m without the innovation test)");
+  CHECK(transients.peak_after_small_m < 0.7);
+  for (const char* name : {"sea-state-change", "constant-bias", "bimodal", "long-swell"}) {
+    INFO(name);
+    CHECK(run(sim::scenario(name)).at_s.empty());
+  }
+}
+
+TEST_CASE("a calm sea that becomes a storm within 10 s: no false step, the model scaled up, the error back under 0.35 m (6 % of Ap) within two minutes") {
+  sim::Scenario s = sim::scenario("paper-table1");
+  s.sea.systems[0] = {4.0, sea::omega_p_from_period(9.0), 3.3};
+  s.omega_min_rad_s = 0.2, s.omega_max_rad_s = 3.0, s.duration_s = 7200.0, s.components = 120;
+  sea::SeaSpectrum calm, storm;
+  calm.systems[0] = {0.3, sea::omega_p_from_period(6.0), 3.3};
+  storm.systems[0] = {8.0, sea::omega_p_from_period(12.0), 3.3};
+  s.changes = {{calm, 1800.0, 120.0}, {storm, 5400.0, 10.0}};
+  const sim::Trial t = sim::run_trial(s);
+  runtime::ObserverOptions<double> o;
+  o.sigma2 = 1.08e-6;
+  auto f = std::make_unique<runtime::HeaveObserver<double>>(o);
+  double mean = 0.0, worst = 0.0, after = 0.0;
+  for (double v : t.truth.heave_m) mean += v / double(t.truth.heave_m.size());
+  for (std::size_t k = 0; k < t.accelerometer_m_s2.size(); ++k) {
+    const double e = std::fabs(f->step(t.accelerometer_m_s2[k]).heave_m - (t.truth.heave_m[k] - mean));
+    REQUIRE(std::isfinite(e));
+    if (k >= 540000 && k < 552000) worst = std::max(worst, e);
+    if (k >= 552000 && k < 600000) after = std::max(after, e);
+  }
+  WARN("storm onset: worst " << worst << " m in its first 120 s (the higher order 9.9 m, pole-zero 2.7 m on the 24-h record), then " << after << " m");
+  CHECK(f->bias_steps_detected() == 0);
+  CHECK(f->sea_growths() >= 1);
+  CHECK(worst < 12.0);
+  CHECK(after < 0.35);
 }

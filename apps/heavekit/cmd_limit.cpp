@@ -61,15 +61,9 @@ Command add_limit_command(CLI::App& root) {
   app->add_flag("--json", o->json, "print JSON");
   app->add_option("--out", o->out, "write to this file (atomically) instead of stdout");
   auto run = [o]() {
-    if (!o->omega_p && !o->tp) throw std::invalid_argument("--omega-p or --tp is required");
-    if (!o->sigma2 && !o->density) throw std::invalid_argument("--sigma2 or --noise-density is required");
-    const double omega_p = o->omega_p ? *o->omega_p : sea::omega_p_from_period(*o->tp);
-    const double sigma2 = o->sigma2 ? *o->sigma2 : units::sigma2_from_density_ug_per_sqrt_hz(*o->density);
+    const PeakAndNoise sea_noise = resolve_peak_and_noise(o->omega_p, o->tp, o->sigma2, o->density, o->band);
+    const double omega_p = sea_noise.omega_p_rad_s, sigma2 = sea_noise.sigma2_m2_s3;
     const double gamma = o->spectrum == "pm" ? 1.0 : o->gamma;
-    if (o->band.empty()) {
-      const limit::Band band = limit::default_band(omega_p);
-      o->band = {band.low_rad_s, band.high_rad_s};
-    }
     if (!(o->band[0] > 0.0 && o->band[1] > o->band[0] && std::isfinite(o->band[1])))
       throw std::invalid_argument("--band must be LO,HI with 0 < LO < HI, got " + std::to_string(o->band[0]) + "," + std::to_string(o->band[1]));
     limit::LimitOptions options;

@@ -25,6 +25,7 @@ Command add_lookup_command(CLI::App& root);
 Command add_simulate_command(CLI::App& root);
 Command add_replay_command(CLI::App& root);
 Command add_limit_command(CLI::App& root);
+Command add_observe_command(CLI::App& root);
 std::string design_table(const nlohmann::json& point);
 
 // Writes to stdout when path is empty or "-", else atomically to the file.

@@ -8,11 +8,28 @@
 #include "codegen/higher_order_writer.h"
 #include "codegen/table_reader.h"
 #include "commands.h"
+#include "core/units.h"
+#include "sea/spectra.h"
 #include "io/atomic_file.h"
 #include "sim/offline.h"
 #include "sim/report.h"
 
 namespace heavekit::cli {
+
+PeakAndNoise resolve_peak_and_noise(const std::optional<double>& omega_p, const std::optional<double>& tp,
+                                    const std::optional<double>& sigma2, const std::optional<double>& density,
+                                    std::vector<double>& band) {
+  if (!omega_p && !tp) throw std::invalid_argument("--omega-p or --tp is required");
+  if (!sigma2 && !density) throw std::invalid_argument("--sigma2 or --noise-density is required");
+  PeakAndNoise r;
+  r.omega_p_rad_s = omega_p ? *omega_p : sea::omega_p_from_period(*tp);
+  r.sigma2_m2_s3 = sigma2 ? *sigma2 : units::sigma2_from_density_ug_per_sqrt_hz(*density);
+  if (band.empty()) {
+    const limit::Band b = limit::default_band(r.omega_p_rad_s);
+    band = {b.low_rad_s, b.high_rad_s};
+  }
+  return r;
+}
 
 CLI::Validator finite_in(double lo, double hi) {
   std::ostringstream range;

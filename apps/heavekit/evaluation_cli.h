@@ -59,4 +59,13 @@ std::vector<std::string> split_comma_list(const std::string& text, const std::st
 // A CLI11 check: a finite number within [lo, hi].
 CLI::Validator finite_in(double lo, double hi);
 
+// `limit` and `observe`: --omega-p|--tp and --sigma2|--noise-density resolved (one of each
+// required), and an empty --band filled with the default band for the peak.
+struct PeakAndNoise {
+  double omega_p_rad_s = 0.0, sigma2_m2_s3 = 0.0;
+};
+PeakAndNoise resolve_peak_and_noise(const std::optional<double>& omega_p, const std::optional<double>& tp,
+                                    const std::optional<double>& sigma2, const std::optional<double>& density,
+                                    std::vector<double>& band);
+
 }  // namespace heavekit::cli

@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
                                      add_sweep_command(root),    add_merge_command(root),
                                      add_sweep_higher_order_command(root),
                                      add_lookup_command(root),   add_simulate_command(root), add_replay_command(root),
-                                     add_limit_command(root)};
+                                     add_limit_command(root), add_observe_command(root)};
   try {
     root.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

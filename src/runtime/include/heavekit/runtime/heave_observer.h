@@ -2,35 +2,41 @@
 // The observer family: a Kalman filter on a model of the heave spectrum as it was measured,
 // re-designed on the controller at the sea-state estimator's spectra (docs/observer.md).
 //
-//   a_z − g ─► sample screen ─┬─► sea-state estimator ─► S_η on 64 log nodes ─► fit F(s) (sea_model_fit.h)
-//                             │                                   ─► Φ, Qd, Riccati gain (observer_design.h)
-//                             └─► x⁻ = Φ x;  x = x⁻ + K (u − H x⁻) ─► heave Cp x, rate Cv x
+//   a_z − g ─► sample screen ─┬─► sea-state estimator ─► S_η on 64 log nodes (spectrum_nodes.h)
+//                             │     ─► fit F(s) (sea_model_fit.h) ─► Φ, Qd, Riccati gain (observer_design.h)
+//                             └─► x⁻ = Φ x;  x = x⁻ + K (u − H x⁻) (steady_kalman.h) ─► heave Cp x, rate Cv x
 //
-// The state holds the sea (8) and the bias (1, a random walk): the turn-on bias, a step and
-// slow drift are estimated, not filtered out, and no highpass waits for them to decay.
-// Steady, K is the Riccati gain. From power-on, after a bias step and through a gap the gain
-// is time-varying (P propagated in double) and returns to the steady one once P is there:
+// The state holds the sea (12: a low-pass and five resonators) and the bias (1, a random
+// walk): the turn-on bias, a step and slow drift are estimated, not filtered out, and no
+// highpass waits for them to decay. Steady, K is the Riccati gain. From power-on, after a
+// bias step, through a gap and after a model switch the gain is time-varying (P propagated
+// in double) and returns to the steady one once P is there:
 //   - power-on: x = 0, P = diag(the default sea's stationary covariance, bias_prior²);
-//   - a bias step the detector reports (bias_step_detector.h) τ ago: the filter goes back to
-//     the last snapshot before it, adds the step to the bias state there, and runs the
-//     samples since again (a ring of them); P's bias variance is widened by the step's own;
+//   - a bias step, found in the acceleration (bias_step_detector.h) or in the filter's own
+//     innovations (innovation_step_test.h), τ ago: the filter goes back to the last snapshot
+//     before it, adds the step to the bias state there and filters the samples since again
+//     (a ring of them); P's bias variance is widened by the step's own;
 //   - a rejected sample is no measurement: the prediction coasts as the model's wave,
 //     decaying, and P grows, so the first good samples after a gap count for more.
 // A new model takes over bumplessly: the new state is the conditional mean, under the new
 // sea's stationary covariance, given the old estimate of heave, heave rate and acceleration.
-// No heap, no exceptions; fixed storage chosen at compile time.
+// A sea that outgrows its model (innovations far above their predicted variance) scales the
+// model up at once (watch_innovations). No heap, no exceptions; fixed storage.
 #include <cmath>
 #include <cstddef>
 
 #include "heavekit/runtime/adaptive_heave_filter.h"
+#include "heavekit/runtime/innovation_step_test.h"
 #include "heavekit/runtime/observer_design.h"
 #include "heavekit/runtime/sea_model_fit.h"
+#include "heavekit/runtime/spectrum_nodes.h"
+#include "heavekit/runtime/steady_kalman.h"
 
 namespace heavekit::runtime {
 
 // Status: the HeaveStatus bits, and one of its own.
 enum ObserverStatus : unsigned {
-  heave_model_misfit = 1u << 13,  // the fitted spectrum is further than fit_error_limit from the measured one
+  heave_model_misfit = 1u << 13,  // the fit's RMS log error against the measured spectrum is beyond fit_error_limit
 };
 
 template <class T>
@@ -51,20 +57,26 @@ struct ObserverOptions {
   T jonswap_gamma = T(3.3);         // the default model's shape, and the cold start of every fit
   std::size_t redesign_every = 4;   // estimates between re-designs once settled (4: 128 s), unless the sea jumps
   T jump_fraction = T(0.1);         // ωp by this, or Ap by twice this: re-design at once
-  T fit_error_limit = T(0.35);      // relative RMS spectral error beyond which heave_model_misfit is raised
+  T fit_error_limit = T(2);          // RMS log error (set_fit_error): 0.3–1.5 on every scenario, measured
+  T refit_ratio = T(1.3);           // once settled, fit again only when the model's error has grown by this since adopted
+  T switch_gain = T(1.5);           // a new model must cut the fit's error by this factor to take over (unless the sea jumped)      // relative RMS spectral error beyond which heave_model_misfit is raised
   T time_varying_max_s = T(900);    // the time-varying gain's longest run
   T bias_settle_factor = T(4);      // steady again when P's bias variance is within this of the steady one
   T firm_fraction = T(0.5);
-  T bias_step_firm_s = T(20);       // heave_bias_step stays at least this long after a detection         // heave_settling clears at a 1σ below this × max(5 cm, 5 % Ap)
+  T bias_step_firm_s = T(20);
+  T innovation_test_sigmas = T(5);
+  T innovation_gate = T(2);
+  T grow_window_s = T(3);           // watch_innovations: their variance over this
+  T grow_ratio = T(6);              // beyond this × the model's, the sea has outgrown the model       // heave_bias_step stays at least this long after a detection         // heave_settling clears at a 1σ below this × max(5 cm, 5 % Ap)
   bool adapt = true;                // false: the model stays the default's (or use_model's)
   SeaStateOptions<T> sea;           // sample_rate_hz and sigma2 are taken from above
   BiasStepOptions<T> bias_steps;
   SeaModelFitOptions fit;
 };
 
-template <class T, std::size_t N = 2048, std::size_t ReplaySamples = 512>
+template <class T, std::size_t N = 2048, std::size_t ReplaySamples = 2048>
 class HeaveObserver {
-  static constexpr std::size_t n = ObserverDesign::states, ns = ObserverDesign::sea_states, Nodes = 64;
+  static constexpr std::size_t n = ObserverDesign::states, ns = ObserverDesign::sea_states, Nodes = observer_nodes;
   static constexpr std::size_t snapshot_every = 64, snapshots = ReplaySamples / snapshot_every;
   static_assert(ReplaySamples % snapshot_every == 0 && snapshots >= 2, "HeaveObserver: ReplaySamples a multiple of 64, ≥ 128");
 
@@ -99,9 +111,12 @@ class HeaveObserver {
     bias_steps_detected_ = 0;
     last_bias_step_m_s2_ = last_bias_step_sample_ = T(0);
     measured_model_ = refused_ = misfit_ = false;
-    fit_error_ = INFINITY;
+    fit_error_ = adopted_misfit_ = INFINITY;
     bias_step_left_ = 0;
     snapshot_count_ = 0;
+    sea_growths_ = 0;
+    grow_alpha_ = 1.0 / std::fmax(1.0, double(o_.grow_window_s) * double(o_.sample_rate_hz));
+    grow_wait_samples_ = std::size_t(2.0 / grow_alpha_);
     designed_omega_p_ = double(o_.default_omega_p_rad_s), designed_amplitude_ = double(o_.default_amplitude_m);
   }
 
@@ -127,15 +142,25 @@ class HeaveObserver {
       if (consecutive_ >= 10) recovering_ = true;  // a gap's end: the time-varying gain re-acquires
       consecutive_ = 0;
     }
-    advance(good ? u : T(0), good);
+    const T innovation = advance(good ? u : T(0), good);
+    if (good) watch_innovations(innovation);
     if (good) {
       const BiasStepDetection<T> d = detector_.add(u);
       if (d.detected) bias_step(d);
+      else if (o_.bias_steps.enabled) {
+        const BiasStepDetection<T> small = step_test_.add(innovation);
+        if (small.detected) {
+          detector_.restart_window();  // the step is in its window too: it must not find it again
+          bias_step(small);
+        }
+      }
+    } else {
+      step_test_.restart();
     }
     if (estimator_.add(estimator_input)) on_estimate();
     ++samples_;
     T heave = T(0), rate = T(0);
-    for (std::size_t i = 0; i < n; ++i) heave += cp_[i] * xt_[i], rate += cv_[i] * xt_[i];
+    heave = gains_.heave(xt_), rate = gains_.rate(xt_);
     if (!std::isfinite(heave) || !std::isfinite(rate)) {  // last resort: start again from the prior
       for (double& v : x_) v = 0.0;
       for (T& v : xt_) v = T(0);
@@ -174,30 +199,16 @@ class HeaveObserver {
   T omega_p_rad_s() const noexcept { return estimator_.omega_p_rad_s(); }
   T amplitude_m() const noexcept { return estimator_.amplitude_m(); }
   T bias_estimate_m_s2() const noexcept { return xt_[n - 1]; }
-  // The fitted model, its design, and the fit's relative RMS spectral error (inf before the first fit).
+  // The fitted model, its design, and the fit's RMS log spectral error against the latest
+  // spectrum (set_fit_error; inf before the first fit).
   const SeaModel& model() const noexcept { return model_; }
   const ObserverDesign& design() const noexcept { return design_; }
   double fit_error() const noexcept { return fit_error_; }
   std::size_t fits() const noexcept { return fits_; }
+  std::size_t sea_growths() const noexcept { return sea_growths_; }  // watch_innovations' re-scalings
   // 1σ of the heave estimate the filter's own covariance gives [m].
-  double heave_sd_m() const noexcept { return std::sqrt(std::fmax(quadratic(cp_d_, P_post()), 0.0)); }
+  double heave_sd_m() const noexcept { return time_varying_ ? std::sqrt(std::fmax(heave_var_, 0.0)) : design_.heave_sd_m; }
   bool time_varying() const noexcept { return time_varying_; }
-
-  // The JONSWAP shape at ωp = 1 rad/s fitted by the runtime's own fitter from the design's
-  // start with a generous budget: every cold fit starts from it, scaled to the measured peak.
-  static SeaModel jonswap_shape(double gamma) noexcept {
-    SpectrumNodes<Nodes> nodes;
-    nodes.low_rad_s = 0.3, nodes.high_rad_s = 6.0;
-    fill_log_nodes(nodes, [gamma](double w) {
-      const double sigma = w <= 1.0 ? 0.07 : 0.09, r = std::exp(-(w - 1.0) * (w - 1.0) / (2.0 * sigma * sigma));
-      return pi * std::pow(w, -5.0) * std::exp(-1.25 / (w * w * w * w)) * std::pow(gamma, r);
-    });
-    SeaModelFitter<Nodes> fitter;
-    SeaModelFitOptions fo;
-    fo.evaluations = 400;
-    fo.floor_fraction = 1e-7;
-    return fitter.fit(nodes, start_around_peak(1.0, nodes_peak(nodes)), fo).model;
-  }
 
  private:
   static ObserverOptions<T> with_sea_rate_and_noise(ObserverOptions<T> o) noexcept {
@@ -208,29 +219,12 @@ class HeaveObserver {
     return o;
   }
 
-  template <class Density>
-  static void fill_log_nodes(SpectrumNodes<Nodes>& nodes, Density density) noexcept {
-    const double a = std::log(nodes.low_rad_s), b = std::log(nodes.high_rad_s);
-    nodes.count = Nodes;
-    for (std::size_t i = 0; i < Nodes; ++i) {
-      const double w = std::exp(a + (b - a) * (double(i) + 0.5) / double(Nodes));
-      nodes.omega[i] = w;
-      nodes.weight[i] = std::exp(a + (b - a) * double(i + 1) / double(Nodes)) - std::exp(a + (b - a) * double(i) / double(Nodes));
-      nodes.target[i] = density(w);
-    }
-  }
-
-  static double nodes_peak(const SpectrumNodes<Nodes>& nodes) noexcept {
-    double p = 0.0;
-    for (std::size_t i = 0; i < nodes.count; ++i) p = std::fmax(p, nodes.target[i]);
-    return p;
-  }
-
   SeaModel shape_at(double omega_p, double peak_value) const noexcept {
     SeaModel m = shape_;
     const double log_scale = std::log(omega_p);
     for (int k = 0; k < SeaModel::pairs; ++k) m.log_omega[k] += log_scale;
     m.log_omega_zero += log_scale;
+    m.omega_lowpass *= omega_p;
     m.log_gain = 0.0;
     m.log_gain = 0.5 * std::log(std::fmax(peak_value, 1e-300) / m.power(omega_p));
     return m;
@@ -242,16 +236,24 @@ class HeaveObserver {
       for (std::size_t j = 0; j < n; ++j) s += c[i] * P(i, j) * c[j];
     return s;
   }
-  ObserverDesign::Square P_post() const noexcept { return time_varying_ ? P_ : design_.P_prior; }
+  // The posterior covariance: P while time-varying, else the steady P⁻ − P⁻Hᵀ H P⁻ / (H P⁻ Hᵀ + R).
+  ObserverDesign::Square P_post() const noexcept {
+    if (time_varying_) return P_;
+    const Matrix<n, 1> ph = design_.P_prior * transpose(design_.H);
+    const double s = (design_.H * ph)(0, 0) + design_.R;
+    return design_.P_prior + (-1.0 / s) * (ph * transpose(ph));
+  }
 
   void adopt(const ObserverDesign& d) noexcept {
     design_ = d;
+    gains_.set(d);
+    step_test_.configure(d, double(o_.sample_rate_hz), step_test_options());
+    innovation_var_ = (d.H * d.P_prior * transpose(d.H))(0, 0) + d.R;
+    fast_var_ = 0.0;
+    fast_samples_ = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t j = 0; j < n; ++j) phi_[i][j] = T(d.Phi(i, j));
-      k_[i] = T(d.K(i, 0)), h_[i] = T(d.H(0, i)), cp_[i] = T(d.Cp(0, i)), cv_[i] = T(d.Cv(0, i));
       cp_d_[i] = d.Cp(0, i), h_d_[i] = d.H(0, i);
     }
-    steady_heave_var_ = d.heave_sd_m * d.heave_sd_m;
     designed_amplitude_m_ = std::sqrt(2.0) * d.heave_rms_m;
     snapshot_count_ = 0;  // the states mean other things now
   }
@@ -268,33 +270,28 @@ class HeaveObserver {
     for (std::size_t i = 0; i < n; ++i) x_[i] = double(xt_[i]);
     time_varying_ = true;
     time_varying_samples_ = 0;
+    heave_var_ = quadratic(cp_d_, P_);
   }
 
   double predicted_acceleration() const noexcept {
     double a = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       double row = 0.0;
-      for (std::size_t j = 0; j < n; ++j) row += double(phi_[i][j]) * double(xt_[j]);
+      for (std::size_t j = 0; j < n; ++j) row += double(gains_.phi[i][j]) * double(xt_[j]);
       a += h_d_[i] * row;
     }
     return a;
   }
 
   // One sample: predict, and update with u when it is good.
-  void advance(T u, bool good) noexcept {
-    if (time_varying_) return advance_time_varying(double(u), good);
-    T next[n];
-    for (std::size_t i = 0; i < n; ++i) {
-      T s = T(0);
-      for (std::size_t j = 0; j < n; ++j) s += phi_[i][j] * xt_[j];
-      next[i] = s;
+  // One sample: predict, and update with u when it is good; the innovation is returned
+  // (NaN while the gain is time-varying: the step test's signature is the steady gain's).
+  T advance(T u, bool good) noexcept {
+    if (time_varying_) {
+      advance_time_varying(double(u), good);
+      return T(NAN);
     }
-    if (good) {
-      T innovation = u;
-      for (std::size_t i = 0; i < n; ++i) innovation -= h_[i] * next[i];
-      for (std::size_t i = 0; i < n; ++i) next[i] += k_[i] * innovation;
-    }
-    for (std::size_t i = 0; i < n; ++i) xt_[i] = next[i];
+    return gains_.step(xt_, u, good);
   }
 
   // In double: x and P, the gain from P (Joseph's form keeps P symmetric and positive).
@@ -305,7 +302,7 @@ class HeaveObserver {
       for (std::size_t j = 0; j < n; ++j) s += design_.Phi(i, j) * x_[j];
       next[i] = s;
     }
-    P_ = design_.Phi * P_ * transpose(design_.Phi) + design_.Qd;
+    propagate_covariance();
     if (good) {
       double ph[n], innovation = u, hph = design_.R;
       for (std::size_t i = 0; i < n; ++i) {
@@ -324,12 +321,67 @@ class HeaveObserver {
     // Steady again once P is: every sea state's variance within 20 % of the steady one (the
     // heave's alone comes down in seconds while directions it does not see stay wrong and
     // ring later), the bias's within bias_settle_factor, or after time_varying_max_s.
+    if ((time_varying_samples_ % 16) == 0) heave_var_ = quadratic(cp_d_, P_);  // for heave_settling
     if (good && (time_varying_samples_ % 16) == 0) {
       bool there = P_(n - 1, n - 1) <= double(o_.bias_settle_factor) * design_.P_prior(n - 1, n - 1);
       for (std::size_t i = 0; i < ns && there; ++i) there = P_(i, i) <= 1.2 * design_.P_prior(i, i);
       if (there || double(time_varying_samples_) > double(o_.time_varying_max_s) * double(o_.sample_rate_hz)) time_varying_ = false;
       if (!all_finite(P_)) time_varying_ = false;
     }
+  }
+
+  InnovationStepOptions step_test_options() const noexcept {
+    InnovationStepOptions t;
+    t.sigmas = double(o_.innovation_test_sigmas);
+    t.gate = double(o_.innovation_gate);
+    t.learn_s = double(o_.bias_steps.learn_s);
+    t.scale_time_constant_s = double(o_.bias_steps.scale_time_constant_s);
+    t.min_step_m_s2 = double(o_.bias_steps.min_step_m_s2);
+    return t;
+  }
+
+  // A sea bigger than the model: the spectrum estimate averages over minutes, and a model of
+  // the calm before a storm takes its waves for noise (10 m of error for 100 s when a calm sea
+  // turned into Hs 8 m within 10 s, measured). When the innovations' variance over the last
+  // few seconds passes grow_ratio × the variance the model predicts (H P Hᵀ + R), the model is
+  // scaled up by the ratio at once (its shape kept) and re-designed, the time-varying gain
+  // taking over from the conditional mean; the next spectra refit it.
+  void watch_innovations(T innovation) noexcept {
+    if (!std::isfinite(innovation) || !o_.adapt) return;
+    const double v = double(innovation), a = grow_alpha_;
+    fast_var_ += a * (v * v - fast_var_);
+    if (++fast_samples_ < grow_wait_samples_) return;  // two windows of data first
+    if (!(fast_var_ > double(o_.grow_ratio) * innovation_var_)) return;
+    SeaModel m = model_;
+    m.log_gain += 0.5 * std::log(fast_var_ / innovation_var_);
+    const ObserverDesign d = design_observer(m, design_options_);
+    if (!d.valid) return;
+    ++sea_growths_;
+    switch_to(m, d);
+  }
+
+  // P ← Φ P Φᵀ + Qd on Φ's lower block-triangular pattern (row i reaches column (i | 1),
+  // the bias row only itself), the upper triangle computed and mirrored: about a third of the
+  // dense products (2.2 µs a sample before, on the host).
+  void propagate_covariance() noexcept {
+    double (&M)[n][n] = workspace_;  // Φ P
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t last = i + 1 < n ? (i | 1u) + 1 : n;
+      const std::size_t first = i + 1 < n ? 0 : n - 1;
+      for (std::size_t k = 0; k < n; ++k) {
+        double s = 0.0;
+        for (std::size_t j = first; j < last; ++j) s += design_.Phi(i, j) * P_(j, k);
+        M[i][k] = s;
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t k = i; k < n; ++k) {
+        const std::size_t last = k + 1 < n ? (k | 1u) + 1 : n;
+        const std::size_t first = k + 1 < n ? 0 : n - 1;
+        double s = design_.Qd(i, k);
+        for (std::size_t j = first; j < last; ++j) s += M[i][j] * design_.Phi(k, j);
+        P_(i, k) = P_(k, i) = s;
+      }
   }
 
   void take_snapshot() noexcept {
@@ -344,6 +396,7 @@ class HeaveObserver {
   // with the step's own variance on the bias, to refine it.
   void bias_step(const BiasStepDetection<T>& d) noexcept {
     ++bias_steps_detected_;
+    step_test_.restart();  // its innovations carry the step
     last_bias_step_m_s2_ = d.size_m_s2;
     const double since = std::fmax(0.0, double(d.samples_since_step));
     const std::size_t back = std::size_t(std::lround(since));
@@ -386,49 +439,47 @@ class HeaveObserver {
     redesign(omega_p, amplitude, jumped);
   }
 
-  // S_η on log nodes from the estimator's averaged acceleration spectrum: the anti-alias
-  // undone, σn²/π (one-sided) removed, ÷ ω⁴; Φ = π S_η.
-  bool measured_nodes(double omega_p, SpectrumNodes<Nodes>& nodes) const noexcept {
-    const double dw = double(estimator_.bin_width_rad_s()), dt = double(estimator_.analysis_dt_s());
-    const std::size_t length = estimator_.spectrum_window_samples() ? estimator_.spectrum_window_samples() : N;
-    const double lowest = std::fmax(double(o_.sea.omega_min_rad_s), 6.0 * pi / (double(length) * dt));
-    nodes.low_rad_s = std::fmax(lowest, 0.2 * omega_p);
-    nodes.high_rad_s = std::fmin(6.0, std::fmax(6.0 * omega_p, 3.0));
-    if (!(nodes.high_rad_s > 2.0 * nodes.low_rad_s)) return false;
-    const auto& S = estimator_.acceleration_psd();
-    const double noise = double(o_.sigma2) / pi, a = std::log(nodes.low_rad_s), b = std::log(nodes.high_rad_s);
-    nodes.count = Nodes;
-    for (std::size_t i = 0; i < Nodes; ++i) {
-      const double lo = std::exp(a + (b - a) * double(i) / double(Nodes)), hi = std::exp(a + (b - a) * double(i + 1) / double(Nodes));
-      const double w = std::sqrt(lo * hi);
-      nodes.omega[i] = w, nodes.weight[i] = hi - lo;
-      double sum = 0.0;
-      std::size_t count = 0;
-      for (std::size_t k = std::size_t(std::ceil(lo / dw)); double(k) * dw < hi && k < N / 2; ++k) sum += double(S[k]), ++count;
-      double s_a;
-      if (count) s_a = sum / double(count);
-      else {  // a node narrower than a bin: between the two bins around it
-        const double f = w / dw;
-        const std::size_t k = std::size_t(f);
-        if (k + 1 >= N / 2) return false;
-        s_a = double(S[k]) + (f - double(k)) * (double(S[k + 1]) - double(S[k]));
-      }
-      const double l2 = std::norm(estimator_.anti_alias_response(w));
-      nodes.target[i] = pi * std::fmax(0.0, s_a / std::fmax(l2, 1e-6) - noise) / (w * w * w * w);
-    }
-    return nodes_peak(nodes) > 0.0;
+  // The fit's own measure, as an RMS of ln(model/measured) over the band (floor included):
+  // what the fit minimizes, and the one that stays meaningful on a noisy periodogram (the
+  // plain relative error of a good fit there reads 0.4–0.6, measured).
+  void set_fit_error(const SeaModelFitResult& r) noexcept {
+    fit_error_ = std::sqrt(r.misfit);
+    misfit_ = !(fit_error_ <= double(o_.fit_error_limit));
   }
 
   void redesign(double omega_p, double amplitude, bool jumped) noexcept {
     SpectrumNodes<Nodes> nodes;
-    if (!measured_nodes(omega_p, nodes)) return;
+    if (!measured_nodes(estimator_, omega_p, double(o_.sigma2), double(o_.sea.omega_min_rad_s), nodes)) return;
     const double peak = nodes_peak(nodes);
-    SeaModelFitResult best = fitter_.fit(nodes, shape_at(omega_p, peak), o_.fit);
-    if (measured_model_ && !jumped) {  // warm: from the model in use as well
-      const SeaModelFitResult warm = fitter_.fit(nodes, model_, o_.fit);
-      if (warm.misfit < best.misfit) best = warm;
+    // Cold (the JONSWAP shape at the measured peak) while young or after a jump; then warm,
+    // from the model in use alone (a cold fit each time doubled the re-design's cost and
+    // found no better model once settled, measured).
+    SeaModelFitResult best;
+    const bool warm = measured_model_ && !jumped && estimates_used_ > 8;
+    if (warm) {  // the model in use still fits as well as when it was adopted: no fit needed
+      const SeaModelFitResult kept = fitter_.assess(nodes, model_, o_.fit);
+      if (kept.misfit <= double(o_.refit_ratio) * adopted_misfit_) {
+        set_fit_error(kept);
+        return;
+      }
+    }
+    if (!warm) best = fitter_.fit(nodes, shape_at(omega_p, peak), o_.fit);
+    if (measured_model_ && !jumped) {
+      const SeaModelFitResult from_model = fitter_.fit(nodes, model_, o_.fit);
+      if (from_model.misfit < best.misfit) best = from_model;
     }
     ++fits_;
+    // Hysteresis: a sea that has not jumped keeps its model unless the new one fits the new
+    // spectrum clearly better: every switch costs a little (the mapping is not exact), and
+    // switching more often lost more than the better fits gained (measured: 12 runs, the
+    // provisional spectrum's model kept as well, 0.0240 against 0.0246 m on constant-bias).
+    if (measured_model_ && !jumped) {
+      const SeaModelFitResult kept = fitter_.assess(nodes, model_, o_.fit);
+      if (kept.misfit <= double(o_.switch_gain) * best.misfit) {
+        set_fit_error(kept);
+        return;
+      }
+    }
     refused_ = !(best.misfit < INFINITY) || !(best.m0_ratio > 0.5 && best.m0_ratio < 2.0);
     if (refused_) return;
     const ObserverDesign d = design_observer(best.model, design_options_);
@@ -436,9 +487,9 @@ class HeaveObserver {
       refused_ = true;
       return;
     }
-    fit_error_ = best.spectrum_rel_rms_error;
-    misfit_ = fit_error_ > double(o_.fit_error_limit);
+    set_fit_error(best);
     switch_to(best.model, d);
+    adopted_misfit_ = best.misfit;
     measured_model_ = true;
     designed_omega_p_ = omega_p, designed_amplitude_ = amplitude;
   }
@@ -448,7 +499,8 @@ class HeaveObserver {
   // its covariance Σ − G C Σ + G E Gᵀ (E: m's own error covariance, from the old filter's P)
   // starts the time-varying gain, which then learns fast what the mapping could not carry over
   // (a steady gain on the mapped state left 0.1–0.25 m for minutes at each switch, measured).
-  void switch_to(const SeaModel& m, const ObserverDesign& d) noexcept {
+  // The mapping into design d: its state into `x`, its sea covariance into `conditional`.
+  bool map_state(const ObserverDesign& d, T (&x)[n], Matrix<ns, ns>& conditional) const noexcept {
     Matrix<3, n> old_rows;
     for (std::size_t i = 0; i < n; ++i)
       old_rows(0, i) = cp_d_[i], old_rows(1, i) = design_.Cv(0, i), old_rows(2, i) = i < ns ? h_d_[i] : 0.0;
@@ -461,20 +513,30 @@ class HeaveObserver {
     const Matrix<ns, 3> SC = d.sea_covariance * transpose(C);
     Matrix<3, ns> Gt = transpose(SC);  // Gᵀ = (C Σ Cᵀ)⁻¹ C Σ
     const bool mapped = solve(C * SC, Gt);
-    const double bias = double(xt_[n - 1]), bias_var = P_post()(n - 1, n - 1);
-    model_ = m;
-    adopt(d);
     for (std::size_t i = 0; i < ns; ++i) {
       double s = 0.0;
       if (mapped)
         for (int k = 0; k < 3; ++k) s += Gt(std::size_t(k), i) * values[k];
-      xt_[i] = T(s);
+      x[i] = T(s);
     }
-    xt_[n - 1] = T(bias);
+    x[n - 1] = xt_[n - 1];
+    conditional = d.sea_covariance;
+    if (!mapped) return false;
+    const Matrix<ns, 3> G = transpose(Gt);
+    conditional = d.sea_covariance + (-1.0) * (G * transpose(SC)) + G * E * Gt;
+    return true;
+  }
+
+  void switch_to(const SeaModel& m, const ObserverDesign& d) noexcept {
+    T x[n];
+    Matrix<ns, ns> conditional;
+    const bool mapped = map_state(d, x, conditional);
+    const double bias_var = P_post()(n - 1, n - 1);
+    model_ = m;
+    adopt(d);
+    for (std::size_t i = 0; i < n; ++i) xt_[i] = x[i];
     start_time_varying(bias_var, true);  // P: the sea's stationary covariance, made conditional below
     if (!mapped) return;
-    const Matrix<ns, 3> G = transpose(Gt);
-    const Matrix<ns, ns> conditional = d.sea_covariance + (-1.0) * (G * transpose(SC)) + G * E * Gt;
     for (std::size_t i = 0; i < ns; ++i)
       for (std::size_t j = 0; j < ns; ++j) P_(i, j) = conditional(i, j);
     symmetrize(P_);
@@ -499,14 +561,20 @@ class HeaveObserver {
   ObserverDesignOptions design_options_;
   SeaModel shape_, model_;
   ObserverDesign design_;
-  T phi_[n][n] = {}, k_[n] = {}, h_[n] = {}, cp_[n] = {}, cv_[n] = {};
+  SteadyKalman<T, n> gains_;
   double cp_d_[n] = {}, h_d_[n] = {};
   T xt_[n] = {};             // the state the output is read from
   double x_[n] = {};         // the state in double while the gain is time-varying
   ObserverDesign::Square P_ = ObserverDesign::Square::zero();  // posterior covariance while time-varying
   bool time_varying_ = true, recovering_ = false;
   std::size_t time_varying_samples_ = 0;
-  double steady_heave_var_ = 0.0, designed_amplitude_m_ = 1.0;
+  double designed_amplitude_m_ = 1.0, heave_var_ = 0.0;
+  double workspace_[n][n] = {};  // propagate_covariance's Φ P
+  InnovationStepTest<T> step_test_;
+  double innovation_var_ = 1.0, fast_var_ = 0.0;  // watch_innovations
+  std::size_t fast_samples_ = 0, sea_growths_ = 0;
+  double grow_alpha_ = 1.0 / 300.0;       // 1 / (grow_window_s · fs), set at reset
+  std::size_t grow_wait_samples_ = 600;   // two of those windows
   T ring_[ReplaySamples] = {};
   Snapshot snapshot_[snapshots] = {};
   std::size_t snapshot_count_ = 0;
@@ -515,7 +583,7 @@ class HeaveObserver {
   bool bias_step_open_ = false;
   T last_bias_step_m_s2_ = T(0), last_bias_step_sample_ = T(0);
   bool measured_model_ = false, refused_ = false, misfit_ = false;
-  double fit_error_ = INFINITY;
+  double fit_error_ = INFINITY, adopted_misfit_ = INFINITY;
   double designed_omega_p_ = 0.63, designed_amplitude_ = 1.0;
 };
 

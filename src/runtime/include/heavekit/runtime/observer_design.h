@@ -4,13 +4,13 @@
 // steady-state gain from the discrete Riccati equation. In double whatever the filter's
 // type (on a single-precision controller that is software double: docs/observer.md).
 //
-// F as a cascade of four resonators, w → s/D₁ → s/D₂ → s/D₃ → Z/D₄ → p, each with the
-// states ξ = (ωk q, q̇) of  q̈ + 2ζk ωk q̇ + ωk² q = u:
+// F as a cascade, w → L → s/D₁ → … → s/D₄ → Z/D₅ → p, each section with the states
+// ξ = (ωk q, q̇) of  q̈ + 2ζk ωk q̇ + ωk² q = u  (the low-pass L's: ωL, ζ = 1/√2):
 //     ξ̇ = [0 ωk; −ωk −2ζk ωk] ξ + [0 1]ᵀ u,
-// fed by the section before it (its q̇) and the first by K w. The system matrix is lower
+// fed by the section before it (its q̇; L's ωL² q) and L by K w. The system matrix is lower
 // block triangular, so its eigenvalues are the sections' own, whatever rounding does to the
 // couplings: it stays stable in float. Heave p = Cp x, rate Cv = Cp A, and with relative
-// degree 3 the acceleration p̈ = Cp A² x carries no w. The accelerometer, gravity removed:
+// degree 6 the acceleration p̈ = Cp A² x carries no w. The accelerometer, gravity removed:
 //     a_k = Cp A² x(t_k) + b_k + n_k,   n_k white of variance σn² fs,   ḃ = √qb ν
 // (σn² two-sided, core/units.h: Snn(ω) = σn²). Sampled exactly (Φ = e^{AT}, Qd the integral
 // of e^{Aτ} Q e^{Aᵀτ}, by scaling and squaring), the prior covariance of the steady state
@@ -28,7 +28,8 @@
 namespace heavekit::runtime {
 
 struct ObserverDesign {
-  static constexpr std::size_t sea_states = 2 * SeaModel::pairs, states = sea_states + 1;  // the bias last
+  static constexpr std::size_t sections = SeaModel::pairs + 1;  // the low-pass first, then the pairs
+  static constexpr std::size_t sea_states = 2 * sections, states = sea_states + 1;  // the bias last
   using Square = Matrix<states, states>;
   using Row = Matrix<1, states>;
   Square A, Phi, Qd;
@@ -90,15 +91,21 @@ inline ObserverDesign design_observer(const SeaModel& m, const ObserverDesignOpt
   constexpr std::size_t n = D::states, ns = D::sea_states;
   D d;
   d.A = D::Square::zero();
+  // Section 0, the low-pass: ξ = (ωL q, q̇), q̈ + √2 ωL q̇ + ωL² q = K w, output ωL² q = ωL ξ₁.
+  const double wl = m.omega_lowpass;
+  d.A(0, 1) = wl;
+  d.A(1, 0) = -wl;
+  d.A(1, 1) = -std::sqrt(2.0) * wl;
   for (int k = 0; k < SeaModel::pairs; ++k) {
-    const std::size_t i = std::size_t(2 * k);
+    const std::size_t i = std::size_t(2 * (k + 1));
     const double w = m.omega(k), z = m.zeta(k);
     d.A(i, i + 1) = w;
     d.A(i + 1, i) = -w;
     d.A(i + 1, i + 1) = -2.0 * z * w;
-    if (k > 0) d.A(i + 1, i - 1) = 1.0;  // fed by the previous section's q̇
+    if (k == 0) d.A(i + 1, 0) = wl;      // fed by the low-pass's output
+    else d.A(i + 1, i - 1) = 1.0;        // fed by the previous section's q̇
   }
-  constexpr std::size_t last = 2 * (SeaModel::pairs - 1);  // the last section's first state
+  constexpr std::size_t last = 2 * SeaModel::pairs;  // the last section's first state
   const double gain = std::exp(m.log_gain), w4 = m.omega(SeaModel::pairs - 1), z4 = m.zeta(SeaModel::pairs - 1);
   const double wz = std::exp(m.log_omega_zero), zz = std::exp(m.log_zeta_zero);
   d.Cp = D::Row::zero();
@@ -165,12 +172,12 @@ inline ObserverDesign design_observer(const SeaModel& m, const ObserverDesignOpt
     const double s = (d.H * PH)(0, 0) + d.R;
     const Matrix<n, 1> L = (1.0 / s) * (d.Phi * PH);
     D::Square F = d.Phi + (-1.0) * (L * d.H), S = d.Qd + d.R * (L * transpose(L));
-    for (int it = 0; it < 80; ++it) {
+    for (int it = 0; it < 48; ++it) {  // 2^48 samples: any closed loop has decayed
       const D::Square next = S + F * S * transpose(F);
       F = F * F;
       const double change = max_abs(next + (-1.0) * S), size = max_abs(next);
       S = next;
-      if (!(change > 1e-15 * size)) break;
+      if (!(change > 1e-14 * size)) break;
     }
     symmetrize(S);
     if (!all_finite(S)) return d;

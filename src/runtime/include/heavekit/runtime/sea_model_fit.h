@@ -3,10 +3,14 @@
 // as the design side's shaping filter (design/shaping_filter.h), so that the Kalman
 // observer of heave_observer.h is the optimal estimator for the spectrum it was given,
 //     p = F(s) w,  w unit white,   Φp(ω) = π S_η(ω) ≈ |F(iω)|²,
-//     F(s) = K s³ (s² + 2ζz ωz s + ωz²) / Π_{k=1..4} (s² + 2ζk ωk s + ωk²).
-// Four resonant pairs: a JONSWAP peak of any γ, or two systems (swell and wind sea); the s³
-// makes |F|² ∝ ω⁶ below the peak (no heave where only bias and drift live), the pairs
-// ω⁻⁶ above it, and the relative degree 3 leaves the acceleration s²F strictly proper.
+//     F(s) = K s⁴ (s² + 2ζz ωz s + ωz²) / Π_{k=1..5} (s² + 2ζk ωk s + ωk²) · L(s),
+//     L(s) = ωL² / (s² + √2 ωL s + ωL²)   (fixed: ωL = lowpass_ratio × the band's top).
+// Five resonant pairs: a JONSWAP peak of any γ, or two systems (swell and wind sea); the s⁴
+// makes |F|² ∝ ω⁸ below the peak (no heave where only bias and drift live). L ends the
+// acceleration's tail past the measured band: left to the pairs it stayed within 40× of the
+// peak at 20 ωp, and a sampled filter takes that tail's alias for noise (the steady error 18 %
+// above the continuous filter's at 100 Hz, 9× at 16 Hz; with L, the same at every rate:
+// measured). The relative degree 6 leaves the acceleration s²F strictly proper.
 //
 // The fit: Levenberg–Marquardt in log parameters (positive by construction; frequencies and
 // dampings clamped to a box: stable, no pair sharper than ζ = zeta_min) on a χ²-like error
@@ -26,6 +30,7 @@ struct SeaModel {
   double log_gain = 0.0;  // log K
   double log_omega[pairs] = {}, log_zeta[pairs] = {};
   double log_omega_zero = 0.0, log_zeta_zero = 0.0;
+  double omega_lowpass = 1e6;  // ωL [rad/s], not fitted
   static constexpr int parameters = 3 + 2 * pairs;
 
   double omega(int k) const noexcept { return std::exp(log_omega[k]); }
@@ -38,25 +43,44 @@ struct SeaModel {
   }
   double parameter(int i) const noexcept { return const_cast<SeaModel*>(this)->parameter(i); }
 
-  // |F(iω)|² [m²·s], and d log|F|² / dθ for the 11 log parameters.
-  double power(double w, double* dlog = nullptr) const noexcept {
+  // The model's exponentials, once per evaluation rather than per node (the fit's cost).
+  struct Values {
+    double gain2, w2[pairs], c[pairs], wz2, cz, lowpass2;  // K², ωk², (2ζk ωk)², ωz², (2ζz ωz)², ωL²
+  };
+  Values values() const noexcept {
+    Values v;
+    v.gain2 = std::exp(2.0 * log_gain);
+    for (int k = 0; k < pairs; ++k) {
+      const double wk = omega(k), zk = zeta(k);
+      v.w2[k] = wk * wk, v.c[k] = 4.0 * zk * zk * wk * wk;
+    }
+    const double wz = std::exp(log_omega_zero), zz = std::exp(log_zeta_zero);
+    v.wz2 = wz * wz, v.cz = 4.0 * zz * zz * wz * wz;
+    v.lowpass2 = omega_lowpass * omega_lowpass;
+    return v;
+  }
+
+  // |F(iω)|² [m²·s], and d log|F|² / dθ for the log parameters.
+  double power(double w, double* dlog = nullptr) const noexcept { return power(values(), w, dlog); }
+  static double power(const Values& v, double w, double* dlog) noexcept {
     const double w2 = w * w;
-    double value = std::exp(2.0 * log_gain) * w2 * w2 * w2 * w2;  // |s^(pairs−1)|²
+    double value = v.gain2 * w2 * w2 * w2 * w2;  // |s^(pairs−1)|²
     if (dlog) dlog[0] = 2.0;
     for (int k = 0; k < pairs; ++k) {
-      const double wk = omega(k), zk = zeta(k), wk2 = wk * wk, re = wk2 - w2, im = 2.0 * zk * wk * w, d = re * re + im * im;
+      const double re = v.w2[k] - w2, im2 = v.c[k] * w2, d = re * re + im2;
       value /= d;
       if (dlog) {
-        dlog[1 + k] = -(4.0 * wk2 * re + 2.0 * im * im) / d;
-        dlog[1 + pairs + k] = -2.0 * im * im / d;
+        dlog[1 + k] = -(4.0 * v.w2[k] * re + 2.0 * im2) / d;
+        dlog[1 + pairs + k] = -2.0 * im2 / d;
       }
     }
-    const double wz = std::exp(log_omega_zero), zz = std::exp(log_zeta_zero), wz2 = wz * wz, re = wz2 - w2,
-                 im = 2.0 * zz * wz * w, d = re * re + im * im;
+    const double re = v.wz2 - w2, im2 = v.cz * w2, d = re * re + im2;
     value *= d;
+    const double r = w2 / v.lowpass2;
+    value /= 1.0 + r * r;  // |L|² of the Butterworth pair
     if (dlog) {
-      dlog[1 + 2 * pairs] = (4.0 * wz2 * re + 2.0 * im * im) / d;
-      dlog[2 + 2 * pairs] = 2.0 * im * im / d;
+      dlog[1 + 2 * pairs] = (4.0 * v.wz2 * re + 2.0 * im2) / d;
+      dlog[2 + 2 * pairs] = 2.0 * im2 / d;
     }
     return value;
   }
@@ -90,8 +114,12 @@ inline SeaModel start_two_peaks(double omega_low_rad_s, double omega_high_rad_s,
 
 struct SeaModelFitOptions {
   int evaluations = 40;         // the budget of error evaluations (each one Jacobian)
-  double floor_fraction = 1e-3; // of the highest Φ_i: where the spectrum is noise, its scatter does not steer
+  double tolerance = 1e-6;      // stop when an accepted step gains less than this, relatively
+  // Of the highest Φ_i: below it the spectrum reads as the floor. Low enough that the fit sees
+  // the low flank fall into the noise (1e-3: constant-bias 0.031 m, 1e-6: 0.027 m, measured).
+  double floor_fraction = 1e-6;
   double zeta_min = 0.02, zeta_max = 1.5;
+  double lowpass_ratio = 2.0;   // ωL over the nodes' top
   // The zero pair's damping floor: the fit likes a sharp notch below the peak for a steep low
   // flank, and a Kalman filter's closed loop keeps a mode near a lightly damped zero (at
   // ζz = 0.01, a 28-s ringing of 0.3 m after each model switch, measured).
@@ -121,20 +149,9 @@ class SeaModelFitter {
   // when no finite evaluation was found.
   SeaModelFitResult fit(const SpectrumNodes<MaxNodes>& nodes, const SeaModel& start, const SeaModelFitOptions& o) noexcept {
     SeaModelFitResult best;
-    if (nodes.count < SeaModel::parameters + 2) return best;
-    double peak = 0.0, scale = 0.0;
-    for (std::size_t i = 0; i < nodes.count; ++i) peak = std::fmax(peak, nodes.target[i]), scale += nodes.weight[i];
-    if (!(peak > 0.0) || !(scale > 0.0)) return best;
-    floor_ = o.floor_fraction * peak;
-    scale_ = scale;
-    lo_[0] = std::log(peak) - 60.0, hi_[0] = std::log(peak) + 60.0;
-    for (int k = 0; k < SeaModel::pairs; ++k) {
-      lo_[1 + k] = std::log(0.5 * nodes.low_rad_s), hi_[1 + k] = std::log(1.2 * nodes.high_rad_s);
-      lo_[1 + SeaModel::pairs + k] = std::log(o.zeta_min), hi_[1 + SeaModel::pairs + k] = std::log(o.zeta_max);
-    }
-    lo_[1 + 2 * SeaModel::pairs] = std::log(0.2 * nodes.low_rad_s), hi_[1 + 2 * SeaModel::pairs] = std::log(10.0 * nodes.high_rad_s);
-    lo_[2 + 2 * SeaModel::pairs] = std::log(o.zeta_zero_min), hi_[2 + 2 * SeaModel::pairs] = std::log(2.0);
+    if (!prepare(nodes, o)) return best;
     SeaModel x = start;
+    x.omega_lowpass = o.lowpass_ratio * nodes.high_rad_s;
     clamp(x);
     double cost = evaluate(nodes, x, true);
     int used = 1;
@@ -152,7 +169,7 @@ class SeaModelFitter {
       const double trial_cost = evaluate(nodes, trial, false);
       ++used;
       if (trial_cost < cost) {
-        const bool converged = cost - trial_cost < 1e-10 * cost;
+        const bool converged = cost - trial_cost < o.tolerance * cost;
         x = trial;
         cost = evaluate(nodes, x, true);  // the Jacobian at the accepted point
         ++used;
@@ -163,22 +180,47 @@ class SeaModelFitter {
         if (lambda > 1e8) break;
       }
     }
-    best.model = x;
-    best.misfit = cost;
+    best = assess(nodes, x, o);
     best.evaluations = used;
+    return best;
+  }
+
+  // A model against the nodes, unfitted: the fit's error measure and the plain ones.
+  SeaModelFitResult assess(const SpectrumNodes<MaxNodes>& nodes, const SeaModel& x, const SeaModelFitOptions& o) noexcept {
+    SeaModelFitResult r;
+    if (!prepare(nodes, o)) return r;
+    r.model = x;
+    r.misfit = evaluate(nodes, x, false);
     double error = 0.0, target = 0.0, fitted = 0.0, total = 0.0;
     for (std::size_t i = 0; i < nodes.count; ++i) {
       const double m = x.power(nodes.omega[i]), d = m - nodes.target[i];
       error += nodes.weight[i] * d * d, target += nodes.weight[i] * nodes.target[i] * nodes.target[i];
       fitted += nodes.weight[i] * m, total += nodes.weight[i] * nodes.target[i];
     }
-    best.spectrum_rel_rms_error = std::sqrt(error / target);
-    best.m0_ratio = fitted / total;
-    if (!std::isfinite(best.spectrum_rel_rms_error)) best.misfit = INFINITY;
-    return best;
+    r.spectrum_rel_rms_error = std::sqrt(error / target);
+    r.m0_ratio = fitted / total;
+    if (!std::isfinite(r.spectrum_rel_rms_error)) r.misfit = INFINITY;
+    return r;
   }
 
  private:
+  bool prepare(const SpectrumNodes<MaxNodes>& nodes, const SeaModelFitOptions& o) noexcept {
+    if (nodes.count < SeaModel::parameters + 2) return false;
+    double peak = 0.0, scale = 0.0;
+    for (std::size_t i = 0; i < nodes.count; ++i) peak = std::fmax(peak, nodes.target[i]), scale += nodes.weight[i];
+    if (!(peak > 0.0) || !(scale > 0.0)) return false;
+    floor_ = o.floor_fraction * peak;
+    scale_ = scale;
+    lo_[0] = std::log(peak) - 60.0, hi_[0] = std::log(peak) + 60.0;
+    for (int k = 0; k < SeaModel::pairs; ++k) {
+      lo_[1 + k] = std::log(0.5 * nodes.low_rad_s), hi_[1 + k] = std::log(1.2 * nodes.high_rad_s);
+      lo_[1 + SeaModel::pairs + k] = std::log(o.zeta_min), hi_[1 + SeaModel::pairs + k] = std::log(o.zeta_max);
+    }
+    lo_[1 + 2 * SeaModel::pairs] = std::log(0.2 * nodes.low_rad_s), hi_[1 + 2 * SeaModel::pairs] = std::log(10.0 * nodes.high_rad_s);
+    lo_[2 + 2 * SeaModel::pairs] = std::log(o.zeta_zero_min), hi_[2 + 2 * SeaModel::pairs] = std::log(2.0);
+    return true;
+  }
+
   void clamp(SeaModel& x) const noexcept {
     for (int i = 0; i < SeaModel::parameters; ++i) x.parameter(i) = std::fmin(hi_[i], std::fmax(lo_[i], x.parameter(i)));
   }
@@ -191,8 +233,9 @@ class SeaModelFitter {
       for (double& g : gradient_) g = 0.0;
     }
     double cost = 0.0, dlog[P];
+    const SeaModel::Values v = x.values();
     for (std::size_t i = 0; i < nodes.count; ++i) {
-      const double m = x.power(nodes.omega[i], jacobian ? dlog : nullptr);
+      const double m = SeaModel::power(v, nodes.omega[i], jacobian ? dlog : nullptr);
       // In log: the flanks and the tail as much as the peak (a KF on the model errs where the
       // model does, in proportion; a tail 40× too low at 3 ωp doubled the error, measured).
       const double s = std::sqrt(nodes.weight[i] / scale_), r = s * (std::log(m + floor_) - std::log(nodes.target[i] + floor_));

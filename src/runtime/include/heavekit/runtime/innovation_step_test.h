@@ -1,0 +1,155 @@
+#pragma once
+// A bias step in a steady Kalman filter's own innovations, for the observer family
+// (heave_observer.h): a generalized likelihood ratio test on quarter-second block means.
+// It finds what the acceleration alone (bias_step_detector.h) cannot see under a sea.
+// Allocation-free and noexcept; the signature is computed in double at each design.
+#include <cmath>
+#include <cstddef>
+
+#include "heavekit/runtime/bias_step_detector.h"
+#include "heavekit/runtime/observer_design.h"
+
+namespace heavekit::runtime {
+
+struct InnovationStepOptions {
+  double sigmas = 5.0;           // |z| beyond this many of its scale declares a step
+  double gate = 2.0;             // no test while the last 8 s of innovations exceed this × the last 120 s
+  double learn_s = 30.0;         // after a (re)start, the scale is learnt this long first
+  double scale_time_constant_s = 60.0;
+  double min_step_m_s2 = 0.003;  // nothing smaller is declared
+  double windows_s[3] = {6.0, 10.0, 16.0};  // a step this long ago is tested for
+};
+
+template <class T>
+class InnovationStepTest {
+ public:
+  // The steady filter's innovations for a unit step of the measurement from rest, as block means.
+  void configure(const ObserverDesign& d, double sample_rate_hz, const InnovationStepOptions& o) noexcept {
+    o_ = o;
+    sample_rate_hz_ = sample_rate_hz;
+    constexpr std::size_t n = ObserverDesign::states;
+    block_samples_ = std::size_t(std::fmax(1.0, std::round(0.25 * sample_rate_hz_)));
+    for (std::size_t w = 0; w < StepWindows; ++w)
+      step_windows_[w] = std::size_t(std::fmin(double(SignatureBlocks), std::round(o.windows_s[w] * sample_rate_hz_ / double(block_samples_))));
+    double x[n] = {}, next[n];
+    for (std::size_t m = 0; m < SignatureBlocks; ++m) {
+      double sum = 0.0;
+      for (std::size_t j = 0; j < block_samples_; ++j) {
+        double nu = 1.0;
+        for (std::size_t i = 0; i < n; ++i) {
+          double s = 0.0;
+          for (std::size_t k = 0; k < n; ++k) s += d.Phi(i, k) * x[k];
+          next[i] = s;
+        }
+        for (std::size_t i = 0; i < n; ++i) nu -= d.H(0, i) * next[i];
+        for (std::size_t i = 0; i < n; ++i) x[i] = next[i] + d.K(i, 0) * nu;
+        sum += nu;
+      }
+      gb_[m] = sum / double(block_samples_);
+    }
+    for (std::size_t w = 0; w < StepWindows; ++w) {
+      gb2_[w] = 0.0;
+      for (std::size_t m = 0; m < step_windows_[w]; ++m) gb2_[w] += gb_[m] * gb_[m];
+      if (!(gb2_[w] > 0.0)) gb2_[w] = 1.0;
+      z_tests_[w] = 0;
+      z_var_[w] = 0.0;
+    }
+    blocks_ = blocks_total_ = 0;
+    short_var_ = long_var_ = 0.0;
+    restart();
+  }
+
+  // After a gap, a time-varying stretch or a correction: the blocks start again.
+  void restart() noexcept {
+    blocks_ = block_fill_ = 0;
+    block_sum_ = 0.0;
+  }
+
+  // A bias step in the filter's own innovations (a generalized likelihood ratio test, Willsky
+  // & Jones 1976). A step Δb at sample k₀ adds Δb g_j to the innovation j samples later, g
+  // the steady filter's innovations for a unit step from rest (step_signature): at first the
+  // sea states take the step for a wave (g falls from 1 to 0.1 within 0.5 s), then the wave
+  // they predict does not come and g grows again (0.3 at 10 s, 1 at 20 s on a 10-s sea): the
+  // information is in seconds to tens of seconds, not in the first second. So the test runs
+  // on innovations averaged over blocks of a quarter second, for a step at the start of the
+  // last M blocks, M in windows_s (6, 10 and 16 s):
+  //     z_M = Σ_{m<M} ḡ_m ν̄_{now−M+1+m},   Δb = z_M / Σ ḡ²,
+  // declared when |z_M| passes sigmas × its scale: the RMS of z_M itself (the
+  // innovations are coloured where the model misses the sea), floored by (Σ ḡ²)^½ × the
+  // block innovations' RMS over the last 8 s (a sea that grows raises it at once). It finds
+  // what the acceleration alone cannot: a 1 mg step under a 4 m sea, in some 10–15 s.
+  // One innovation of the steady filter (NaN, as advance returns while time-varying: restart).
+  BiasStepDetection<T> add(T innovation) noexcept {
+    BiasStepDetection<T> found;
+    if (!std::isfinite(innovation)) {  // time-varying: not the steady signature
+      restart();
+      return found;
+    }
+    block_sum_ += double(innovation);
+    if (++block_fill_ < block_samples_) return found;
+    const double mean = block_sum_ / double(block_fill_);
+    block_sum_ = 0.0;
+    block_fill_ = 0;
+    block_ring_[blocks_total_ % BlockRing] = mean;
+    ++blocks_total_;
+    ++blocks_;
+    const double a_short = 1.0 / 32.0, a_long = 1.0 / 480.0;  // 8 s and 120 s of blocks
+    short_var_ = blocks_ > 1 ? short_var_ + a_short * (mean * mean - short_var_) : mean * mean;
+    long_var_ = long_var_ > 0.0 ? long_var_ + a_long * (mean * mean - long_var_) : mean * mean;
+    // The model misses the sea (it is changing, or growing): the innovations say so, and no
+    // step can be told from that. No test while their last 8 s exceed twice the last 120 s
+    // (without it, sea-state-change raised two false steps and a 3-m error, measured).
+    if (short_var_ > o_.gate * long_var_) {
+      for (std::size_t w = 0; w < StepWindows; ++w) z_tests_[w] = 0;  // and its scale is learnt again after
+      return found;
+    }
+    for (std::size_t w = 0; w < StepWindows; ++w) {
+      const std::size_t M = step_windows_[w];
+      if (blocks_ < M) continue;
+      double z = 0.0;
+      for (std::size_t m = 0; m < M; ++m) z += gb_[m] * block_ring_[(blocks_total_ - M + m) % BlockRing];
+      const double scale = std::fmax(z_var_[w], gb2_[w] * short_var_);
+      const double sigmas = o_.sigmas;
+      const bool learnt = double(z_tests_[w]) * double(block_samples_) >= o_.learn_s * sample_rate_hz_;
+      if (learnt && z * z > sigmas * sigmas * scale) {
+        // The step's time: the lag (in blocks, a quarter of the shortest window up to all that
+        // are held) whose likelihood ratio z_L² / Σ_{m<L} ḡ² is largest; its size z_L / Σ ḡ².
+        // (Taken at the window's lag, a step 1.3 s later read twice its size, measured.)
+        std::size_t best_lag = M;
+        double best_ratio = -1.0, best_z = z, best_g2 = gb2_[w];
+        for (std::size_t lag = step_windows_[0] / 4; lag <= blocks_ && lag <= SignatureBlocks; ++lag) {
+          double zl = 0.0, g2 = 0.0;
+          for (std::size_t m = 0; m < lag; ++m) zl += gb_[m] * block_ring_[(blocks_total_ - lag + m) % BlockRing], g2 += gb_[m] * gb_[m];
+          if (g2 > 0.0 && zl * zl / g2 > best_ratio) best_ratio = zl * zl / g2, best_lag = lag, best_z = zl, best_g2 = g2;
+        }
+        const double size = best_z / best_g2;
+        if (std::fabs(size) >= o_.min_step_m_s2) {
+          found.detected = true;
+          found.size_m_s2 = T(size);
+          found.samples_since_step = T(double(best_lag * block_samples_));
+          found.size_sd_m_s2 = T(std::sqrt(scale / gb2_[w]) / std::sqrt(best_g2));
+          return found;
+        }
+      }
+      const double a = 1.0 / (o_.scale_time_constant_s * sample_rate_hz_ / double(block_samples_));
+      // Clipped at 3σ: a step building up must not raise its own yardstick (unclipped, the
+      // scale doubled in the 4 s a 1 mg step took to reach 4.6σ, measured).
+      const double z2 = z_tests_[w] == 0 ? z * z : std::fmin(z * z, 9.0 * scale);
+      z_var_[w] = z_tests_[w] == 0 ? z2 : z_var_[w] + std::fmax(a, 1.0 / double(z_tests_[w] + 1)) * (z2 - z_var_[w]);
+      ++z_tests_[w];
+    }
+    return found;
+  }
+
+ private:
+  static constexpr std::size_t SignatureBlocks = 64, BlockRing = 64, StepWindows = 3;  // up to 16 s at 100 Hz
+  InnovationStepOptions o_;
+  double sample_rate_hz_ = 100.0;
+  double gb_[SignatureBlocks] = {}, gb2_[StepWindows] = {}, z_var_[StepWindows] = {};
+  double block_ring_[BlockRing] = {};
+  std::size_t step_windows_[StepWindows] = {}, z_tests_[StepWindows] = {};
+  std::size_t block_samples_ = 25, block_fill_ = 0, blocks_ = 0, blocks_total_ = 0;
+  double block_sum_ = 0.0, short_var_ = 0.0, long_var_ = 0.0;
+};
+
+}  // namespace heavekit::runtime

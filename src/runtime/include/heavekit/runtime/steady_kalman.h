@@ -1,0 +1,54 @@
+#pragma once
+// The observer's steady filter in the filter's type T (float on a controller), its gains
+// apart from its state (iir1's habit):
+//     x⁻ = Φ x;   ν = a − H x⁻;   x = x⁻ + K ν;   heave Cp x, rate Cv x,
+// with Φ lower block triangular (observer_design.h): the products outside the pattern are
+// skipped, and the eigenvalues stay the sections' own when Φ is rounded to float.
+#include <cstddef>
+
+#include "heavekit/runtime/observer_design.h"
+
+namespace heavekit::runtime {
+
+template <class T, std::size_t n>
+struct SteadyKalman {
+  T phi[n][n] = {}, k[n] = {}, h[n] = {}, cp[n] = {}, cv[n] = {};
+  void set(const ObserverDesign& d) noexcept {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j) phi[i][j] = T(d.Phi(i, j));
+      k[i] = T(d.K(i, 0)), h[i] = T(d.H(0, i)), cp[i] = T(d.Cp(0, i)), cv[i] = T(d.Cv(0, i));
+    }
+  }
+  // Φ is lower block triangular (observer_design.h): section k's rows reach columns ≤ 2k + 1,
+  // the bias row only itself: 61 of the 121 products.
+  T step(T (&x)[n], T u, bool good) const noexcept {  // returns the innovation (0 when not good)
+    T next[n];
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      const std::size_t last = (i | 1u) + 1;
+      T s = T(0);
+      for (std::size_t j = 0; j < last; ++j) s += phi[i][j] * x[j];
+      next[i] = s;
+    }
+    next[n - 1] = phi[n - 1][n - 1] * x[n - 1];
+    T innovation = T(0);
+    if (good) {
+      innovation = u;
+      for (std::size_t i = 0; i < n; ++i) innovation -= h[i] * next[i];
+      for (std::size_t i = 0; i < n; ++i) next[i] += k[i] * innovation;
+    }
+    for (std::size_t i = 0; i < n; ++i) x[i] = next[i];
+    return innovation;
+  }
+  T heave(const T (&x)[n]) const noexcept {
+    T p = T(0);
+    for (std::size_t i = 0; i < n; ++i) p += cp[i] * x[i];
+    return p;
+  }
+  T rate(const T (&x)[n]) const noexcept {
+    T v = T(0);
+    for (std::size_t i = 0; i < n; ++i) v += cv[i] * x[i];
+    return v;
+  }
+};
+
+}  // namespace heavekit::runtime
