@@ -59,6 +59,7 @@ struct ObserverOptions {
   T jump_fraction = T(0.1);         // ωp by this, or Ap by twice this: re-design at once
   T fit_error_limit = T(2);          // RMS log error (set_fit_error): 0.3–1.5 on every scenario, measured
   T refit_ratio = T(1.3);           // once settled, fit again only when the model's error has grown by this since adopted
+  std::size_t cold_starts = 3;      // starts of a cold fit (young spectra, a jump)
   T switch_gain = T(1.5);           // a new model must cut the fit's error by this factor to take over (unless the sea jumped)      // relative RMS spectral error beyond which heave_model_misfit is raised
   T time_varying_max_s = T(900);    // the time-varying gain's longest run
   T bias_settle_factor = T(4);      // steady again when P's bias variance is within this of the steady one
@@ -110,7 +111,7 @@ class HeaveObserver {
     samples_ = consecutive_ = rejected_ = estimates_used_ = fits_ = 0;
     bias_steps_detected_ = 0;
     last_bias_step_m_s2_ = last_bias_step_sample_ = T(0);
-    measured_model_ = refused_ = misfit_ = false;
+    measured_model_ = full_window_model_ = refused_ = misfit_ = false;
     fit_error_ = adopted_misfit_ = INFINITY;
     bias_step_left_ = 0;
     snapshot_count_ = 0;
@@ -185,7 +186,7 @@ class HeaveObserver {
     const ObserverDesign d = design_observer(m, design_options_);
     if (!d.valid) return false;
     switch_to(m, d);
-    measured_model_ = true;
+    measured_model_ = full_window_model_ = true;
     return true;
   }
 
@@ -271,6 +272,7 @@ class HeaveObserver {
     time_varying_ = true;
     time_varying_samples_ = 0;
     heave_var_ = quadratic(cp_d_, P_);
+    switching_ = false;
   }
 
   double predicted_acceleration() const noexcept {
@@ -410,23 +412,31 @@ class HeaveObserver {
       const Snapshot& s = snapshot_[k];
       if (s.sample <= step_at && now - s.sample <= ReplaySamples && (!from || s.sample > from->sample)) from = &s;
     }
-    const double size_var = double(d.size_sd_m_s2) * double(d.size_sd_m_s2);
+    // The size is uncertain by its own σ and, at least, by half itself (the innovation test's
+    // size read 2.2× the truth once, measured): the replay is time-varying from the snapshot,
+    // so the samples since the step refine it, rather than the step taken as given.
+    const double size = double(d.size_m_s2), sd = double(d.size_sd_m_s2);
+    const double size_var = std::fmax(sd * sd, 0.25 * size * size);
     if (!from) {  // too long ago to replay: the bias state takes the step from now
       xt_[n - 1] += d.size_m_s2;
-    } else {
-      const bool was_time_varying = time_varying_;
-      time_varying_ = false;
-      for (std::size_t i = 0; i < n; ++i) xt_[i] = from->x[i];
-      for (std::size_t j = from->sample; j < now; ++j) {
-        if (j == step_at) xt_[n - 1] += d.size_m_s2;
-        const T v = ring_[j % ReplaySamples];
-        advance(std::isfinite(v) ? v : T(0), std::isfinite(v));
-      }
-      if (step_at >= now) xt_[n - 1] += d.size_m_s2;
-      time_varying_ = was_time_varying;
+      start_time_varying((time_varying_ ? P_(n - 1, n - 1) : 0.0) + size_var, false);
+      return;
     }
-    start_time_varying((time_varying_ ? P_(n - 1, n - 1) : 0.0) + size_var, false);
+    const ObserverDesign::Square P = P_post();
+    for (std::size_t i = 0; i < n; ++i) xt_[i] = from->x[i];
+    start_time_varying(0.0, false);
+    P_ = P;
+    P_(n - 1, n - 1) += size_var;
+    for (std::size_t j = from->sample; j < now; ++j) {
+      if (j == step_at) xt_[n - 1] += d.size_m_s2, x_[n - 1] += size;
+      const T v = ring_[j % ReplaySamples];
+      advance(std::isfinite(v) ? v : T(0), std::isfinite(v));
+    }
+    if (step_at >= now) xt_[n - 1] += d.size_m_s2, x_[n - 1] += size;
+    if (!time_varying_) start_time_varying(P_prior_bias() + size_var, false);
   }
+
+  double P_prior_bias() const noexcept { return design_.P_prior(n - 1, n - 1); }
 
   void on_estimate() noexcept {
     ++estimates_used_;
@@ -437,6 +447,9 @@ class HeaveObserver {
                                                       std::fabs(amplitude - designed_amplitude_) > 2.0 * double(o_.jump_fraction) * designed_amplitude_;
     if (!young && !jumped && o_.redesign_every > 1 && estimates_used_ % o_.redesign_every != 0) return;
     redesign(omega_p, amplitude, jumped);
+    // The model in use has met a full window's spectrum (switched to its fit, or kept as
+    // fitting it): from here its own 1σ is evidence for heave_settling.
+    if (measured_model_ && !refused_ && estimator_.spectrum_window_samples() == N) full_window_model_ = true;
   }
 
   // The fit's own measure, as an RMS of ln(model/measured) over the band (floor included):
@@ -463,7 +476,18 @@ class HeaveObserver {
         return;
       }
     }
-    if (!warm) best = fitter_.fit(nodes, shape_at(omega_p, peak), o_.fit);
+    if (!warm) {  // from the JONSWAP shape, and from it narrowed and widened: LM finds local minima
+      best = fitter_.fit(nodes, shape_at(omega_p, peak), o_.fit);
+      for (int start = 1; start < int(o_.cold_starts); ++start) {
+        SeaModel m = shape_at(omega_p, peak);
+        const double spread = start % 2 ? 0.8 : 1.25;
+        for (int k = 0; k < SeaModel::pairs; ++k) m.log_omega[k] = std::log(omega_p) + spread * (m.log_omega[k] - std::log(omega_p));
+        m.log_gain = 0.0;
+        m.log_gain = 0.5 * std::log(peak / m.power(omega_p));
+        const SeaModelFitResult r = fitter_.fit(nodes, m, o_.fit);
+        if (r.misfit < best.misfit) best = r;
+      }
+    }
     if (measured_model_ && !jumped) {
       const SeaModelFitResult from_model = fitter_.fit(nodes, model_, o_.fit);
       if (from_model.misfit < best.misfit) best = from_model;
@@ -536,16 +560,20 @@ class HeaveObserver {
     adopt(d);
     for (std::size_t i = 0; i < n; ++i) xt_[i] = x[i];
     start_time_varying(bias_var, true);  // P: the sea's stationary covariance, made conditional below
+    switching_ = true;
     if (!mapped) return;
     for (std::size_t i = 0; i < ns; ++i)
       for (std::size_t j = 0; j < ns; ++j) P_(i, j) = conditional(i, j);
     symmetrize(P_);
   }
 
+  // A switch's time-varying gain does not count: the estimate is carried across (bumpless),
+  // and only the directions it could not carry are learnt again (counting it, realistic-mems
+  // at Tp 20 s was settling until 3160 s of its 3600, measured).
   bool settling() const noexcept {
-    if (!measured_model_) return true;
+    if (!full_window_model_) return true;  // a provisional spectrum's model: its own 1σ is not evidence yet
     const double tolerance = std::fmax(0.05, 0.05 * designed_amplitude_m_);
-    return heave_sd_m() > double(o_.firm_fraction) * tolerance;
+    return (switching_ ? design_.heave_sd_m : heave_sd_m()) > double(o_.firm_fraction) * tolerance;
   }
 
   struct Snapshot {
@@ -566,7 +594,7 @@ class HeaveObserver {
   T xt_[n] = {};             // the state the output is read from
   double x_[n] = {};         // the state in double while the gain is time-varying
   ObserverDesign::Square P_ = ObserverDesign::Square::zero();  // posterior covariance while time-varying
-  bool time_varying_ = true, recovering_ = false;
+  bool time_varying_ = true, recovering_ = false, switching_ = false;  // switching_: the time-varying gain is a switch's
   std::size_t time_varying_samples_ = 0;
   double designed_amplitude_m_ = 1.0, heave_var_ = 0.0;
   double workspace_[n][n] = {};  // propagate_covariance's Φ P
@@ -582,7 +610,7 @@ class HeaveObserver {
   std::size_t bias_steps_detected_ = 0, bias_step_left_ = 0;
   bool bias_step_open_ = false;
   T last_bias_step_m_s2_ = T(0), last_bias_step_sample_ = T(0);
-  bool measured_model_ = false, refused_ = false, misfit_ = false;
+  bool measured_model_ = false, full_window_model_ = false, refused_ = false, misfit_ = false;
   double fit_error_ = INFINITY, adopted_misfit_ = INFINITY;
   double designed_omega_p_ = 0.63, designed_amplitude_ = 1.0;
 };

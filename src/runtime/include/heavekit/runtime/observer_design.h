@@ -85,6 +85,49 @@ void exponential_and_noise(const Matrix<N, N>& A, const Matrix<N, N>& Q, double 
 
 }  // namespace observer_detail
 
+// The sea states whitened, x = L x̃ with Σ = L Lᵀ (Cholesky, L lower triangular): x̃'s
+// stationary covariance is I, so heave Cp x̃ and acceleration H x̃ are no longer small
+// differences of large terms. In the cascade's coordinates they were: H entries of ±1000 on
+// unit-variance states for an acceleration of 1 m/s², and float rounded them to 5 mm RMS of
+// heave against double on a Hs 4 m sea with one model (measured). L⁻¹ Φ L keeps Φ's pattern
+// (column j only up to (i | 1)), since L is lower triangular, so its eigenvalues are still
+// its 2 × 2 diagonal blocks' own: float cannot move them far.
+inline bool whiten(ObserverDesign& d) noexcept {
+  using D = ObserverDesign;
+  constexpr std::size_t n = D::states, ns = D::sea_states;
+  D::Square L = D::Square::identity();
+  for (std::size_t j = 0; j < ns; ++j) {  // Cholesky of the sea covariance
+    double diag = d.sea_covariance(j, j);
+    for (std::size_t k = 0; k < j; ++k) diag -= L(j, k) * L(j, k);
+    if (!(diag > 0.0)) return false;
+    L(j, j) = std::sqrt(diag);
+    for (std::size_t i = j + 1; i < ns; ++i) {
+      double v = d.sea_covariance(i, j);
+      for (std::size_t k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
+      L(i, j) = v / L(j, j);
+    }
+  }
+  D::Square Linv = D::Square::identity();
+  if (!solve(L, Linv)) return false;
+  d.A = Linv * d.A * L;
+  d.Phi = Linv * d.Phi * L;
+  d.Qd = Linv * d.Qd * transpose(Linv);
+  d.P_prior = Linv * d.P_prior * transpose(Linv);
+  d.K = Linv * d.K;
+  d.H = d.H * L;
+  d.Cp = d.Cp * L;
+  d.Cv = d.Cv * L;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = (i | 1u) + 1; j < n; ++j) {  // exactly the pattern, whatever rounding left
+      if (i + 1 < n) d.A(i, j) = d.Phi(i, j) = 0.0;
+    }
+  for (std::size_t j = 0; j + 1 < n; ++j) d.A(n - 1, j) = d.Phi(n - 1, j) = 0.0;
+  symmetrize(d.Qd);
+  symmetrize(d.P_prior);
+  d.sea_covariance = Matrix<ns, ns>::identity();
+  return all_finite(d.Phi) && all_finite(d.K);
+}
+
 // noexcept; `valid` false when the model or the Riccati iteration gave nothing finite.
 inline ObserverDesign design_observer(const SeaModel& m, const ObserverDesignOptions& o) noexcept {
   using D = ObserverDesign;
@@ -194,6 +237,7 @@ inline ObserverDesign design_observer(const SeaModel& m, const ObserverDesignOpt
   heave_var = (d.Cp * PC)(0, 0) - cph * cph / innovation;
   d.heave_sd_m = std::sqrt(std::fmax(heave_var, 0.0));
   d.valid = all_finite(d.K) && all_finite(d.Phi) && std::isfinite(d.heave_sd_m);
+  if (d.valid) d.valid = whiten(d);
   return d;
 }
 
