@@ -78,6 +78,8 @@ struct ObserverOptions {
 template <class T, std::size_t N = 2048, std::size_t ReplaySamples = 2048>
 class HeaveObserver {
   static constexpr std::size_t n = ObserverDesign::states, ns = ObserverDesign::sea_states, Nodes = observer_nodes;
+  // Estimates re-designed at every spectrum (provisional ones, then the first full windows).
+  static constexpr std::size_t young_estimates = 8;
   static constexpr std::size_t snapshot_every = 64, snapshots = ReplaySamples / snapshot_every;
   static_assert(ReplaySamples % snapshot_every == 0 && snapshots >= 2, "HeaveObserver: ReplaySamples a multiple of 64, ≥ 128");
 
@@ -433,17 +435,15 @@ class HeaveObserver {
       advance(std::isfinite(v) ? v : T(0), std::isfinite(v));
     }
     if (step_at >= now) xt_[n - 1] += d.size_m_s2, x_[n - 1] += size;
-    if (!time_varying_) start_time_varying(P_prior_bias() + size_var, false);
+    if (!time_varying_) start_time_varying(design_.P_prior(n - 1, n - 1) + size_var, false);
   }
-
-  double P_prior_bias() const noexcept { return design_.P_prior(n - 1, n - 1); }
 
   void on_estimate() noexcept {
     ++estimates_used_;
     if (!o_.adapt) return;
     const double omega_p = double(estimator_.omega_p_rad_s()), amplitude = double(estimator_.amplitude_m());
     if (estimator_.status() & sea_state_calm) return;  // hold the model of the last sea seen
-    const bool young = estimates_used_ <= 8, jumped = std::fabs(omega_p - designed_omega_p_) > double(o_.jump_fraction) * designed_omega_p_ ||
+    const bool young = estimates_used_ <= young_estimates, jumped = std::fabs(omega_p - designed_omega_p_) > double(o_.jump_fraction) * designed_omega_p_ ||
                                                       std::fabs(amplitude - designed_amplitude_) > 2.0 * double(o_.jump_fraction) * designed_amplitude_;
     if (!young && !jumped && o_.redesign_every > 1 && estimates_used_ % o_.redesign_every != 0) return;
     redesign(omega_p, amplitude, jumped);
@@ -467,16 +467,13 @@ class HeaveObserver {
     // Cold (the JONSWAP shape at the measured peak) while young or after a jump; then warm,
     // from the model in use alone (a cold fit each time doubled the re-design's cost and
     // found no better model once settled, measured).
-    SeaModelFitResult best;
-    const bool warm = measured_model_ && !jumped && estimates_used_ > 8;
+    SeaModelFitResult best, kept;
+    const bool keep_possible = measured_model_ && !jumped;  // a model to keep, on the sea it was fitted to
+    if (keep_possible) kept = fitter_.assess(nodes, model_, o_.fit);
+    const bool warm = keep_possible && estimates_used_ > young_estimates;
     if (warm) {  // the model in use still fits as well as when it was adopted: no fit needed
-      const SeaModelFitResult kept = fitter_.assess(nodes, model_, o_.fit);
-      if (kept.misfit <= double(o_.refit_ratio) * adopted_misfit_) {
-        set_fit_error(kept);
-        return;
-      }
-    }
-    if (!warm) {  // from the JONSWAP shape, and from it narrowed and widened: LM finds local minima
+      if (kept.misfit <= double(o_.refit_ratio) * adopted_misfit_) return set_fit_error(kept);
+    } else {  // from the JONSWAP shape, and from it narrowed and widened: LM finds local minima
       best = fitter_.fit(nodes, shape_at(omega_p, peak), o_.fit);
       for (int start = 1; start < int(o_.cold_starts); ++start) {
         SeaModel m = shape_at(omega_p, peak);
@@ -488,7 +485,7 @@ class HeaveObserver {
         if (r.misfit < best.misfit) best = r;
       }
     }
-    if (measured_model_ && !jumped) {
+    if (keep_possible) {
       const SeaModelFitResult from_model = fitter_.fit(nodes, model_, o_.fit);
       if (from_model.misfit < best.misfit) best = from_model;
     }
@@ -497,13 +494,7 @@ class HeaveObserver {
     // spectrum clearly better: every switch costs a little (the mapping is not exact), and
     // switching more often lost more than the better fits gained (measured: 12 runs, the
     // provisional spectrum's model kept as well, 0.0240 against 0.0246 m on constant-bias).
-    if (measured_model_ && !jumped) {
-      const SeaModelFitResult kept = fitter_.assess(nodes, model_, o_.fit);
-      if (kept.misfit <= double(o_.switch_gain) * best.misfit) {
-        set_fit_error(kept);
-        return;
-      }
-    }
+    if (keep_possible && kept.misfit <= double(o_.switch_gain) * best.misfit) return set_fit_error(kept);
     refused_ = !(best.misfit < INFINITY) || !(best.m0_ratio > 0.5 && best.m0_ratio < 2.0);
     if (refused_) return;
     const ObserverDesign d = design_observer(best.model, design_options_);

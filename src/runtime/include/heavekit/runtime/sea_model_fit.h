@@ -99,19 +99,6 @@ inline SeaModel start_around_peak(double omega_p_rad_s, double peak_value) noexc
   return m;
 }
 
-// Two systems: a pair of resonators at each peak.
-inline SeaModel start_two_peaks(double omega_low_rad_s, double omega_high_rad_s, double peak_value, double at_rad_s) noexcept {
-  SeaModel m = start_around_peak(omega_high_rad_s, peak_value);
-  const double w[5] = {0.95 * omega_low_rad_s, 1.1 * omega_low_rad_s, 0.95 * omega_high_rad_s, 1.15 * omega_high_rad_s,
-                       2.0 * omega_high_rad_s};
-  const double z[5] = {0.06, 0.12, 0.06, 0.15, 0.4};
-  for (int k = 0; k < 5; ++k) m.log_omega[k] = std::log(w[k]), m.log_zeta[k] = std::log(z[k]);
-  m.log_omega_zero = std::log(3.0 * omega_high_rad_s);
-  m.log_gain = 0.0;
-  m.log_gain = 0.5 * std::log(std::fmax(peak_value, 1e-300) / m.power(at_rad_s));
-  return m;
-}
-
 struct SeaModelFitOptions {
   int evaluations = 40;         // the budget of error evaluations (each one Jacobian)
   double tolerance = 1e-6;      // stop when an accepted step gains less than this, relatively
