@@ -42,6 +42,7 @@ heavekit_test(sea_state_test)
 heavekit_test(adaptive_test)
 heavekit_test(sim_test)
 heavekit_test(observer_test)
+heavekit_test(smoother_test)
 heavekit_test(fault_test)
 # The generated header must compile alone under the strictest warnings.
 target_compile_options(table_header_test PRIVATE -Wall -Wextra -Wpedantic -Werror)

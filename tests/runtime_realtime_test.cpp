@@ -16,6 +16,7 @@
 #include "heavekit/runtime/design_table.h"
 #include "heavekit/runtime/adaptive_heave_filter.h"
 #include "heavekit/runtime/delayed_heave.h"
+#include "heavekit/runtime/fixed_lag_smoother.h"
 #include "heavekit/runtime/heave_observer.h"
 #include "heavekit/runtime/sea_state_estimator.h"
 
@@ -59,6 +60,10 @@ bool run_one(const char* name) {
   std::size_t delayed_valid = 0;
   static runtime::HeaveObserver<T> observer{runtime::ObserverOptions<T>{}};
   observer = runtime::HeaveObserver<T>(runtime::ObserverOptions<T>{});
+  static runtime::FixedLagSmoother<T, 512> smoother(T(5), T(100));  // the observer's delayed heave, D = 5 s
+  smoother = runtime::FixedLagSmoother<T, 512>(T(5), T(100));
+  observer.attach(smoother);
+  std::size_t smoothed_valid = 0;
   runtime::FilterCoefficients<T> ch = runtime::make_coefficients(runtime::FilterDesign<T>{}, T(0.01), T(0.63));
   runtime::DiscreteHeaveFilter<T> filter_higher;
   runtime::FilterCoefficients<T> c = runtime::make_coefficients(runtime::FilterDesign<T>{}, T(0.01), T(0.63));
@@ -94,6 +99,9 @@ bool run_one(const char* name) {
     delayed_valid += !(late.status & runtime::heave_settling);
     const auto observed = observer.step(a_z);
     finite = finite && std::isfinite(observed.heave_m) && std::isfinite(observed.heave_rate_m_s);
+    const auto smoothed = smoother.step(observed);
+    finite = finite && std::isfinite(smoothed.heave_m);
+    smoothed_valid += !(smoothed.status & runtime::heave_settling);
     const auto adapted_higher = adaptive_higher.step(a_z);
     finite = finite && std::isfinite(adapted_higher.heave_m) && !(adapted_higher.status & runtime::heave_design_refused);
     finite = finite && std::isfinite(filter_higher.step(ch, u).heave_m);
@@ -109,12 +117,14 @@ bool run_one(const char* name) {
                         observer.bias_steps_detected() >= 1 && observer.fits() >= 10;
   // The delayed output designed and running for most of the record: valid once the
   // estimator's window is full (about 9 of the record's 33 minutes).
-  const bool delayed_ran = delayed.taps() > 0 && delayed_valid > 140000;
+  // The observer's smoother only where the observer's model is firm: on this record of one
+  // line and a fault every 50 s, for 10 450 samples (measured); it is scored in smoother_test.
+  const bool delayed_ran = delayed.taps() > 0 && delayed_valid > 140000 && smoothed_valid > 5000;
   const bool ok = allocations == 0 && finite && filter.finite() && worst < T(100) && detected && delayed_ran;
   std::printf("%s: %s (%ld heap allocations, output bounded by %g m, bias steps detected %zu and %zu, delayed output "
-              "valid for %zu samples with %zu taps, observer: %zu fits, %zu steps)\n", name, ok ? "passed" : "FAILED", allocations, double(worst),
-              adaptive.bias_steps_detected(), adaptive_higher.bias_steps_detected(), delayed_valid, delayed.taps(), observer.fits(),
-              observer.bias_steps_detected());
+              "valid for %zu samples with %zu taps, observer: %zu fits, %zu steps, its smoother valid for %zu samples)\n", name,
+              ok ? "passed" : "FAILED", allocations, double(worst), adaptive.bias_steps_detected(), adaptive_higher.bias_steps_detected(),
+              delayed_valid, delayed.taps(), observer.fits(), observer.bias_steps_detected(), smoothed_valid);
   return ok;
 }
 

@@ -6,6 +6,7 @@
 
 #include "codegen/table_reader.h"
 #include "heavekit/runtime/delayed_heave.h"
+#include "heavekit/runtime/fixed_lag_smoother.h"
 #include "heavekit/runtime/heave_observer.h"
 
 namespace heavekit::sim {
@@ -33,6 +34,20 @@ double cutoff_of(const runtime::AdaptiveHeaveFilter<double, N>& f) { return f.de
 template <std::size_t N>
 double cutoff_of(const runtime::HeaveObserver<double, N>&) { return NAN; }  // no cutoff: a Kalman gain
 
+// The observer's own delayed outputs, one fixed-lag smoother a delay, fed from inside it.
+using Smoother = runtime::FixedLagSmoother<double, 60000>;  // 600 s at 100 Hz
+template <class Filter>
+std::vector<std::unique_ptr<Smoother>> smoothers(Filter&, const std::vector<double>&, double) { return {}; }
+template <std::size_t N>
+std::vector<std::unique_ptr<Smoother>> smoothers(runtime::HeaveObserver<double, N>& filter, const std::vector<double>& delays_s, double rate) {
+  std::vector<std::unique_ptr<Smoother>> out;
+  for (double d : delays_s) {
+    out.push_back(std::make_unique<Smoother>(d, rate));
+    filter.attach(*out.back());
+  }
+  return out;
+}
+
 // Every sample through `filter` (and the delayed outputs beside it), recorded.
 template <class Filter>
 void record(Filter& filter, const std::vector<double>& a, double rate, const RunOptions& o, FilterRun& r) {
@@ -47,17 +62,22 @@ void record(Filter& filter, const std::vector<double>& a, double rate, const Run
     runtime::DelayedOptions<double> options;
     options.delay_s = d;
     delayed.push_back(std::make_unique<Delayed>(options));
-    r.delayed.push_back({d, std::vector<double>(a.size(), NAN), std::vector<unsigned>(a.size(), runtime::heave_settling)});
+    r.delayed.push_back({d, "fir", std::vector<double>(a.size(), NAN), std::vector<unsigned>(a.size(), runtime::heave_settling)});
   }
+  const std::vector<std::unique_ptr<Smoother>> smoothed = smoothers(filter, o.delays_s, rate);
+  for (std::size_t i = 0; i < smoothed.size(); ++i)
+    r.delayed.push_back({o.delays_s[i], "fixed_lag", std::vector<double>(a.size(), NAN), std::vector<unsigned>(a.size(), runtime::heave_settling)});
+  auto keep = [&](DelayedRun& run, double delay_s, std::size_t k, const runtime::DelayedOutput<double>& late) {
+    const long at = static_cast<long>(k) - std::lround(delay_s * rate);
+    if (at < 0) return;
+    run.heave_m[static_cast<std::size_t>(at)] = late.heave_m;
+    run.status[static_cast<std::size_t>(at)] = late.status;
+  };
   for (std::size_t k = 0; k < a.size(); ++k) {
     const auto out = filter.step(a[k]);
-    for (std::size_t i = 0; i < delayed.size(); ++i) {
-      const runtime::DelayedOutput<double> late = delayed[i]->step(filter, out);
-      const long at = static_cast<long>(k) - std::lround(delayed[i]->delay_s() * rate);
-      if (at < 0) continue;
-      r.delayed[i].heave_m[static_cast<std::size_t>(at)] = late.heave_m;
-      r.delayed[i].status[static_cast<std::size_t>(at)] = late.status;
-    }
+    for (std::size_t i = 0; i < delayed.size(); ++i) keep(r.delayed[i], delayed[i]->delay_s(), k, delayed[i]->step(filter, out));
+    for (std::size_t i = 0; i < smoothed.size(); ++i)
+      keep(r.delayed[delayed.size() + i], smoothed[i]->delay_s(), k, smoothed[i]->step(out));
     r.heave_m[k] = out.heave_m;
     r.status[k] = out.status;
     r.omega_p_rad_s[k] = static_cast<float>(filter.omega_p_rad_s());

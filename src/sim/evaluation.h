@@ -33,6 +33,7 @@ struct RunOptions {
 // (the runtime produced it at k + delay); NaN where the record ends before it was produced.
 struct DelayedRun {
   double delay_s = 0.0;
+  std::string method = "fir";  // "fir": delayed_heave.h; "fixed_lag": the observer's smoother (fixed_lag_smoother.h)
   std::vector<double> heave_m;
   std::vector<unsigned> status;  // runtime::HeaveStatus bits, for the instant estimated
 };

@@ -219,7 +219,7 @@ std::string report_text(const nlohmann::json& r) {
         if (!r.at("filters").contains(name) || !r["filters"][name].contains("delayed")) continue;
         for (const auto& d : r["filters"][name]["delayed"])
           if (d["delay_s"].get<double>() == delay)
-            out << " " << name << " " << num(d["rms_m"], "%.4f") << "/" << num(d.value("rms_over_delayed_limit", nlohmann::json()), "%.2f")
+            out << " " << name << (d.value("method", "fir") == "fir" ? "" : "/" + d["method"].get<std::string>()) << " " << num(d["rms_m"], "%.4f") << "/" << num(d.value("rms_over_delayed_limit", nlohmann::json()), "%.2f")
                 << "/" << num(d["within_delayed_spec_pct"], "%.1f");
       }
       out << "\n";
@@ -250,7 +250,7 @@ std::string time_series_csv(const std::vector<FilterRun>& runs, const std::vecto
   for (const auto& r : runs) {
     const std::string n = r.name();
     out << "," << n << "_heave_m," << n << "_omega_p_rad_s," << n << "_amplitude_m," << n << "_omega_c_rad_s," << n << "_status";
-    for (const DelayedRun& d : r.delayed) out << "," << n << "_delayed_" << d.delay_s << "_heave_m";
+    for (const DelayedRun& d : r.delayed) out << "," << n << (d.method == "fir" ? "_delayed_" : "_" + d.method + "_") << d.delay_s << "_heave_m";
   }
   if (offline) out << ",offline_smoother_heave_m";
   out << "\n";

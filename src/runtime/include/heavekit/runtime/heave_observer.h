@@ -39,6 +39,21 @@ enum ObserverStatus : unsigned {
   heave_model_misfit = 1u << 13,  // the fit's RMS log error against the measured spectrum is beyond fit_error_limit
 };
 
+// What a delayed output fed from inside the observer implements (fixed_lag_smoother.h): it
+// is told of every design and of every filtered sample, the replayed ones again, in order.
+// A chain: attach() puts one in front of those already attached.
+template <class T>
+struct ObserverListener {
+  virtual void on_design(const ObserverDesign& d) noexcept = 0;
+  // index: the input sample; heave_m its filtered heave; innovation a − H x⁻ (0 when rejected);
+  // firm: a model fitted to a whole window's spectrum, and the steady gain or one near it.
+  virtual void on_sample(std::size_t index, T heave_m, T innovation, bool firm) noexcept = 0;
+  ObserverListener* next_listener = nullptr;
+
+ protected:
+  ~ObserverListener() = default;
+};
+
 template <class T>
 struct ObserverOptions {
   T sample_rate_hz = T(100);
@@ -145,7 +160,7 @@ class HeaveObserver {
       if (consecutive_ >= 10) recovering_ = true;  // a gap's end: the time-varying gain re-acquires
       consecutive_ = 0;
     }
-    const T innovation = advance(good ? u : T(0), good);
+    const T innovation = advance(good ? u : T(0), good, samples_);
     if (good) watch_innovations(innovation);
     if (good) {
       const BiasStepDetection<T> d = detector_.add(u);
@@ -190,6 +205,13 @@ class HeaveObserver {
     switch_to(m, d);
     measured_model_ = full_window_model_ = true;
     return true;
+  }
+
+  // Feeds `listener` from now on: the design in use at once, then every sample and design.
+  void attach(ObserverListener<T>& listener) noexcept {
+    listener.next_listener = listeners_;
+    listeners_ = &listener;
+    listener.on_design(design_);
   }
 
   // What the delayed output (delayed_heave.h) and the harness read, as from AdaptiveHeaveFilter.
@@ -259,6 +281,7 @@ class HeaveObserver {
     }
     designed_amplitude_m_ = std::sqrt(2.0) * d.heave_rms_m;
     snapshot_count_ = 0;  // the states mean other things now
+    for (ObserverListener<T>* l = listeners_; l; l = l->next_listener) l->on_design(d);
   }
 
   void start_time_varying(double bias_var, bool from_prior) noexcept {
@@ -290,17 +313,20 @@ class HeaveObserver {
   // One sample: predict, and update with u when it is good.
   // One sample: predict, and update with u when it is good; the innovation is returned
   // (NaN while the gain is time-varying: the step test's signature is the steady gain's).
-  T advance(T u, bool good) noexcept {
-    if (time_varying_) {
-      advance_time_varying(double(u), good);
-      return T(NAN);
-    }
-    return gains_.step(xt_, u, good);
+  T advance(T u, bool good, std::size_t index) noexcept {
+    const bool steady = !time_varying_;
+    const T innovation = steady ? gains_.step(xt_, u, good) : T(advance_time_varying(double(u), good));
+    // A time-varying gain whose heave variance is near the steady one (a lone rejected sample,
+    // most switches) is as good as steady for a listener's sums.
+    const double steady_var = design_.heave_sd_m * design_.heave_sd_m;
+    const bool firm = full_window_model_ && (steady || heave_var_ <= 1.2 * steady_var);
+    for (ObserverListener<T>* l = listeners_; l; l = l->next_listener) l->on_sample(index, gains_.heave(xt_), innovation, firm);
+    return steady ? innovation : T(NAN);
   }
 
   // In double: x and P, the gain from P (Joseph's form keeps P symmetric and positive).
-  void advance_time_varying(double u, bool good) noexcept {
-    double next[n];
+  double advance_time_varying(double u, bool good) noexcept {
+    double next[n], innovation = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       double s = 0.0;
       for (std::size_t j = 0; j < n; ++j) s += design_.Phi(i, j) * x_[j];
@@ -308,7 +334,8 @@ class HeaveObserver {
     }
     propagate_covariance();
     if (good) {
-      double ph[n], innovation = u, hph = design_.R;
+      double ph[n], hph = design_.R;
+      innovation = u;
       for (std::size_t i = 0; i < n; ++i) {
         ph[i] = 0.0;
         for (std::size_t j = 0; j < n; ++j) ph[i] += P_(i, j) * h_d_[j];
@@ -332,6 +359,7 @@ class HeaveObserver {
       if (there || double(time_varying_samples_) > double(o_.time_varying_max_s) * double(o_.sample_rate_hz)) time_varying_ = false;
       if (!all_finite(P_)) time_varying_ = false;
     }
+    return innovation;
   }
 
   InnovationStepOptions step_test_options() const noexcept {
@@ -432,7 +460,7 @@ class HeaveObserver {
     for (std::size_t j = from->sample; j < now; ++j) {
       if (j == step_at) xt_[n - 1] += d.size_m_s2, x_[n - 1] += size;
       const T v = ring_[j % ReplaySamples];
-      advance(std::isfinite(v) ? v : T(0), std::isfinite(v));
+      advance(std::isfinite(v) ? v : T(0), std::isfinite(v), j);
     }
     if (step_at >= now) xt_[n - 1] += d.size_m_s2, x_[n - 1] += size;
     if (!time_varying_) start_time_varying(design_.P_prior(n - 1, n - 1) + size_var, false);
@@ -581,6 +609,7 @@ class HeaveObserver {
   SeaModel shape_, model_;
   ObserverDesign design_;
   SteadyKalman<T, n> gains_;
+  ObserverListener<T>* listeners_ = nullptr;
   double cp_d_[n] = {}, h_d_[n] = {};
   T xt_[n] = {};             // the state the output is read from
   double x_[n] = {};         // the state in double while the gain is time-varying
