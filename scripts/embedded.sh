@@ -30,16 +30,24 @@ c_flags=(-std=c99 -ffunction-sections -fdata-sections)
 includes=(-I"$root/src/runtime/include" -I"$root/src/runtime/c" -I"$root/apps/embedded" -I"$root/tables"
           -I"$root/tables/controller")
 
-# name cpu real opt fft higher_order flash_bytes ram_bytes
+# name cpu real opt fft higher_order flash_bytes ram_bytes observer. The observer's images
+# carry the observer family beside pole-zero (observer_pass.cpp): on the M4F a 256 kB part,
+# the two together being past 128 kB, and a 64 kB stack for its designs' matrices.
 builds=(
-  "m4f-pz-Os      m4 float  -Os 2048 no  524288  131072"
-  "m4f-pz-O2      m4 float  -O2 2048 no  524288  131072"
-  "m4f-pz-O2-1024 m4 float  -O2 1024 no  524288  131072"
-  "m4f-pz-O2-512  m4 float  -O2 512  no  524288  131072"
-  "m4f-ho-O2      m4 float  -O2 2048 yes 524288  131072"
-  "m7-ho-Os       m7 double -Os 2048 yes 2097152 524288"
-  "m7-ho-O2       m7 double -O2 2048 yes 2097152 524288"
+  "m4f-pz-Os      m4 float  -Os 2048 no  524288  131072 no"
+  "m4f-pz-O2      m4 float  -O2 2048 no  524288  131072 no"
+  "m4f-pz-O2-1024 m4 float  -O2 1024 no  524288  131072 no"
+  "m4f-pz-O2-512  m4 float  -O2 512  no  524288  131072 no"
+  "m4f-ho-O2      m4 float  -O2 2048 yes 524288  131072 no"
+  "m4f-obs-O2     m4 float  -O2 2048 no  524288  262144 yes"
+  "m7-ho-Os       m7 double -Os 2048 yes 2097152 524288 no"
+  "m7-ho-O2       m7 double -O2 2048 yes 2097152 524288 yes"
 )
+if [ -n "${EMBEDDED_ONLY:-}" ]; then  # a developer's run of some images: a regex on their names
+  kept=()
+  for b in "${builds[@]}"; do [[ ${b%% *} =~ $EMBEDDED_ONLY ]] && kept+=("$b"); done
+  builds=("${kept[@]}")
+fi
 
 # An image's four objects in the current folder, for the target or the host: the same
 # sources, defines and warnings; only the compilers, the board layer and the flags differ.
@@ -51,12 +59,18 @@ objects() {  # cc cxx board flags... (uses the caller's defs)
   $cxx "$@" "${cxx_flags[@]}" "${warnings[@]}" "${defs[@]}" "${includes[@]}" -c "$root/apps/embedded/cascade.cpp" -o cascade.o
   $cxx "$@" "${cxx_flags[@]}" "${warnings[@]}" "${defs[@]}" "${includes[@]}" -c "$root/src/runtime/c/heavekit_runtime.cpp" \
     -o heavekit_runtime.o
+  if [ "$obs" = yes ]; then
+    $cxx "$@" "${cxx_flags[@]}" "${warnings[@]}" "${defs[@]}" "${includes[@]}" -c "$root/apps/embedded/observer_pass.cpp" -o observer_pass.o
+  else
+    rm -f observer_pass.o
+  fi
 }
 
-build_one() {  # name cpu real opt fft ho flash ram
-  local name=$1 cpu=$2 real=$3 opt=$4 fft=$5 ho=$6 flash=$7 ram=$8 dir="$out/$1"
+build_one() {  # name cpu real opt fft ho flash ram obs
+  local name=$1 cpu=$2 real=$3 opt=$4 fft=$5 ho=$6 flash=$7 ram=$8 obs=$9 dir="$out/$1"
   mkdir -p "$dir/target" "$dir/host"
-  local defs=(-DHEAVEKIT_C_FFT_SIZE=$fft -DHEAVEKIT_C_DELAY_SAMPLES=128)
+  local defs=(-DHEAVEKIT_C_FFT_SIZE=$fft -DHEAVEKIT_C_DELAY_SAMPLES=128) stack=()
+  if [ "$obs" = yes ]; then defs+=(-DFIRMWARE_OBSERVER); stack=(-Wl,--defsym=STACK_BYTES=65536); fi
   if [ "$real" = double ]; then
     defs+=(-DHEAVEKIT_C_DOUBLE -DHEAVEKIT_TABLE_HEADER='"heave_tables_m7.hpp"')
   else
@@ -73,13 +87,13 @@ build_one() {  # name cpu real opt fft ho flash ram
     cd "$dir/target"
     objects $cc $cxx board_qemu.c "${arch[@]}" $opt
     $cxx "${arch[@]}" $opt -nostartfiles --specs=nano.specs --specs=nosys.specs -Wl,--gc-sections -Wl,--no-warn-rwx-segments \
-      -T "$root/apps/embedded/cortex_m.ld" -Wl,--defsym=FLASH_BYTES=$flash -Wl,--defsym=RAM_BYTES=$ram \
-      -Wl,-Map=firmware.map firmware.o board.o cascade.o heavekit_runtime.o -lm -o firmware.elf
+      -T "$root/apps/embedded/cortex_m.ld" -Wl,--defsym=FLASH_BYTES=$flash -Wl,--defsym=RAM_BYTES=$ram "${stack[@]}" \
+      -Wl,-Map=firmware.map firmware.o board.o cascade.o heavekit_runtime.o $(ls observer_pass.o 2>/dev/null) -lm -o firmware.elf
   )
   (
     cd "$dir/host"
     objects gcc g++ board_host.c -O2
-    g++ firmware.o board.o cascade.o heavekit_runtime.o -o firmware -lm
+    g++ firmware.o board.o cascade.o heavekit_runtime.o $(ls observer_pass.o 2>/dev/null) -o firmware -lm
   )
 }
 
@@ -95,16 +109,16 @@ run_one() {  # name cpu real
   grep -q "firmware: done" "$dir/target/run.txt" || { cat "$dir/target/run.txt"; echo "embedded: $name did not finish"; return 1; }
 }
 
-field() { sed -n "s/.*pass=$2 .*$3=\([0-9]*\).*/\1/p" "$1"; }
+field() { sed -n "s/.*pass=$2 \(.* \)\?$3=\([0-9]*\).*/\2/p" "$1"; }
 
 # One image per core at a time: -icount makes the counts independent of the host's load.
 pids=()
 for b in "${builds[@]}"; do
-  read -r name cpu real opt fft ho flash ram <<< "$b"
+  read -r name cpu real opt fft ho flash ram obs <<< "$b"
   while [ "$(jobs -rp | wc -l)" -ge "$(nproc)" ]; do sleep 0.2; done
   (
     t0=$SECONDS
-    build_one $name $cpu $real $opt $fft $ho $flash $ram
+    build_one $name $cpu $real $opt $fft $ho $flash $ram $obs
     run_one $name $cpu $real
     echo "embedded: $name built and run in $((SECONDS - t0)) s"
   ) > "$out/$name.log" 2>&1 &
@@ -125,7 +139,7 @@ report="$out/footprint.txt"
     "pole-zero: instructions per sample" "higher order: instr./sample" m
 } > "$report"
 for b in "${builds[@]}"; do
-  read -r name cpu real opt fft ho flash ram <<< "$b"
+  read -r name cpu real opt fft ho flash ram obs <<< "$b"
   dir="$out/$name"
   run="$dir/target/run.txt"
   read -r text data bss < <(arm-none-eabi-size -A "$dir/target/firmware.elf" | awk '
@@ -138,7 +152,7 @@ for b in "${builds[@]}"; do
   mean() { per "$(field "$run" "$1" ticks_total)" "$(field "$run" "$1" samples)"; }
   worst() { per "$(field "$run" "$1" ticks_worst)" "$(field "$run" "$1" samples | sed 's/.*/1/')"; }
   diff=0
-  for fam in pole_zero higher_order; do
+  for fam in pole_zero higher_order observer; do
     [ -f "$dir/target/heave_$fam.bin" ] || continue
     "$bin/heavekit_record" compare --real $real --record "$out/record_$real.bin" --truth "$out/truth.bin" "$dir/target/heave_$fam.bin" \
       "$dir/host/heave_$fam.bin" > "$dir/compare_$fam.txt"
@@ -152,6 +166,25 @@ for b in "${builds[@]}"; do
     "$(mean adaptive_pole_zero)" "$(worst adaptive_pole_zero)" \
     "$(mean cascade_higher_order)" "$(mean adaptive_higher_order)" "$(worst adaptive_higher_order)" "$diff" >> "$report"
 done
+# The observer's images: its own line each, beside its image's bare pole-zero cascade.
+{
+  printf '\n%-15s | %8s %10s %7s | %6s %11s %11s\n' observer obs obs_worst "x casc" fits fit_mean fit_worst
+  printf '%-15s | %-27s | %-30s\n' "" "instructions per sample" "samples holding a spectrum fit"
+} >> "$report"
+for b in "${builds[@]}"; do
+  read -r name cpu real opt fft ho flash ram obs <<< "$b"
+  [ "$obs" = yes ] || continue
+  run="$out/$name/target/run.txt"
+  cal=$(sed -n 's/.*ticks_per_2M_instructions=\([0-9]*\).*/\1/p' "$run")
+  instr() { awk -v t="$1" -v n="$2" -v c="$cal" 'BEGIN { if (t == "" || n == "" || n == 0) print "-"; else printf "%.0f", t * 2e6 / c / n }'; }
+  o_mean=$(instr "$(field "$run" observer ticks_total)" "$(field "$run" observer samples)")
+  o_worst=$(instr "$(field "$run" observer ticks_worst)" 1)
+  casc=$(instr "$(field "$run" cascade_pole_zero ticks_total)" "$(field "$run" cascade_pole_zero samples)")
+  fits=$(field "$run" observer fit_samples)
+  printf '%-15s | %8s %10s %7s | %6s %11s %11s\n' "$name" "$o_mean" "$o_worst" \
+    "$(awk -v a="$o_mean" -v b="$casc" 'BEGIN { if (b > 0) printf "%.1f", a / b; else print "-" }')" "${fits:--}" \
+    "$(instr "$(field "$run" observer fit_ticks_total)" "$fits")" "$(instr "$(field "$run" observer fit_ticks_worst)" 1)" >> "$report"
+done
 cat "$report"
 cat <<'NOTE'
 
@@ -160,7 +193,10 @@ casc: the bare cascade at one design; rt: the adaptive filter without the delaye
 with it (D = 30 s); each amortized over the record (its FFTs and re-designs included); *_worst:
 the most expensive single sample. Instructions per sample under QEMU -icount, not cycles.
 max_diff: the largest heave difference from the host build of the same firmware (real-time and
-delayed outputs, every family) [m]. Per build and family:
+delayed outputs, every family) [m]. observer: the observer family with its fixed-lag smoother at
+D = 5 s (observer_pass.cpp), amortized; x casc: over the same image's bare pole-zero cascade;
+fit_*: the samples that held a spectrum fit and re-design, in software double on the M4F.
+Per build and family:
 NOTE
 for f in "$out"/*/compare_*.txt; do echo "  $(basename "$(dirname "$f")") $(basename "$f" .txt | sed 's/compare_//'): $(cat "$f")"; done
 echo "embedded: done in $((SECONDS - start)) s"

@@ -1,5 +1,6 @@
 // The CLI as a user runs it: exit codes, messages, JSON shape, and untouched outputs.
 #include <catch2/catch.hpp>
+#include <complex>
 #include <fstream>
 #include <set>
 #include <nlohmann/json.hpp>
@@ -205,6 +206,18 @@ TEST_CASE("observe --json: the observer for a sea near its causal limit, a model
   CHECK(j["kalman"]["gain"].size() == 13);
   const auto high = nlohmann::json::parse(run_cli("observe --hs 6 --omega-p 0.63 --band 0.2,3 --sigma2 1e-6 --peak-error 0.1 --json").out);
   CHECK(high["rms_over_causal_limit"].get<double>() > 1.5 * j["rms_over_causal_limit"].get<double>());  // measured 2.07×
+  // --response: e(ω) = |1 − (iω)² G| agrees with the magnitude and the unwrapped phase it is printed with,
+  // and at the peak and above it the filter is the double integrator to 1 dB.
+  const auto resp = nlohmann::json::parse(run_cli("observe --hs 6 --omega-p 0.63 --band 0.1,12 --sigma2 1e-6 --json --response").out);
+  const auto& g = resp["response"];
+  REQUIRE(g["omega_rad_s"].size() == 300);
+  for (std::size_t i = 0; i < 300; i += 13) {
+    const double w = g["omega_rad_s"][i], m = std::pow(10.0, g["magnitude_db"][i].get<double>() / 20.0);
+    const double phase = g["phase_deg"][i].get<double>() * M_PI / 180.0;
+    CHECK(std::abs(1.0 + w * w * std::polar(m, phase)) == Approx(g["rel_error"][i].get<double>()).margin(1e-9).epsilon(1e-6));
+    if (w >= 0.6 && w <= 3.0) CHECK(std::fabs(g["magnitude_db"][i].get<double>() + 40.0 * std::log10(w)) < 1.0);
+  }
+  CHECK(std::fabs(resp["kalman"]["direct_feedthrough_m_per_m_s2"].get<double>()) < 0.5);
   const auto bad = run_cli("observe --hs 6 --tp 10 --sigma2 1e-6 --peak-error 3");
   CHECK(bad.exit_code == 2);
   CHECK_THAT(bad.err, Catch::Contains("--peak-error"));

@@ -2,7 +2,9 @@
  * every figure of `make embedded`. It reads a record (a_z samples with gravity, from
  * heavekit_record), runs the bare cascade and then the whole adaptive filter with its
  * delayed output for each family this build carries (and the pole-zero filter without
- * it: realtime_pole_zero), writes the heave it gets to heave_<family>.bin, and prints one
+ * it: realtime_pole_zero), and, built with FIRMWARE_OBSERVER, the observer family with its
+ * fixed-lag smoother at D = 5 s (observer_pass.h; its samples that held a spectrum fit are
+ * counted apart: fit_*), writes the heave it gets to heave_<family>.bin, and prints one
  * line per pass of instruction counts:
  *
  *   pass=<name> samples=<n> ticks_total=<t> ticks_worst=<w> worst_sample=<k> status_or=<s>
@@ -15,6 +17,9 @@
 #include "board.h"
 #include "cascade.h"
 #include "heavekit_runtime.h"
+#ifdef FIRMWARE_OBSERVER
+#include "observer_pass.h"
+#endif
 
 #ifndef FIRMWARE_DELAY_S
 #define FIRMWARE_DELAY_S 30
@@ -72,13 +77,21 @@ static int open_record(record_header* h) {
   return in;
 }
 
+#define OBSERVER_PASS 100 /* the observer family with its smoother (observer_pass.h), as a pass's family */
+
 /* family < 0: the bare cascade of -family - 1; delay_s 0: the real-time output alone. */
 static int run_pass(const char* name, int family, int delay_s, const char* out_name) {
   record_header h;
   const int in = open_record(&h);
   if (in < 0) return 1;
   const int out = out_name ? board_open(out_name, 1) : -1;
-  if (family >= 0) {
+  if (family == OBSERVER_PASS) {
+#ifdef FIRMWARE_OBSERVER
+    observer_start(h.sample_rate_hz, h.sigma2_m2_s3);
+#else
+    return 1;
+#endif
+  } else if (family >= 0) {
     heavekit_options o;
     heavekit_default_options(&o);
     o.sample_rate_hz = h.sample_rate_hz;
@@ -98,6 +111,8 @@ static int run_pass(const char* name, int family, int delay_s, const char* out_n
   uint64_t total = 0;
   uint32_t worst = 0, worst_at = 0, k = 0;
   unsigned status_or = 0;
+  uint64_t fit_total = 0; /* the samples that held a spectrum fit (the observer's re-designs) */
+  uint32_t fit_samples = 0, fit_worst = 0;
   /* The counter's own cost: two reads back to back. */
   const unsigned long c0 = board_ticks();
   const uint32_t overhead = (uint32_t)(board_ticks() - c0);
@@ -106,9 +121,20 @@ static int run_pass(const char* name, int family, int delay_s, const char* out_n
     const long n = got / (long)sizeof(heavekit_real);
     if (n <= 0) break;
     for (long i = 0; i < n; ++i, ++k) {
-      heavekit_real heave, late = 0;
+      heavekit_real heave = 0, late = 0;
       const unsigned long t0 = board_ticks();
-      if (family >= 0) {
+      if (family == OBSERVER_PASS) {
+#ifdef FIRMWARE_OBSERVER
+        const unsigned long fits = observer_fits();
+        status_or |= observer_step(input[i], &heave, &late);
+        if (observer_fits() != fits) {
+          const uint32_t held = (uint32_t)(board_ticks() - t0) - overhead;
+          fit_total += held;
+          ++fit_samples;
+          if (held > fit_worst) fit_worst = held;
+        }
+#endif
+      } else if (family >= 0) {
         const heavekit_output y = heavekit_step(&filter, input[i]);
         heave = y.heave_m;
         late = y.delayed_heave_m;
@@ -138,6 +164,11 @@ static int run_pass(const char* name, int family, int delay_s, const char* out_n
   print_pair("worst_sample=", worst_at);
   print_pair("status_or=", status_or);
   print_pair("stack_bytes=", board_stack_used_bytes());
+  if (fit_samples) {
+    print_pair("fit_samples=", fit_samples);
+    print_pair("fit_ticks_total=", fit_total);
+    print_pair("fit_ticks_worst=", fit_worst);
+  }
   board_print("\n");
   return k == h.count ? 0 : 1;
 }
@@ -149,6 +180,9 @@ int main(void) {
   failed |= run_pass("cascade_pole_zero", -HEAVEKIT_POLE_ZERO - 1, 0, 0);
   failed |= run_pass("realtime_pole_zero", HEAVEKIT_POLE_ZERO, 0, 0);
   failed |= run_pass("adaptive_pole_zero", HEAVEKIT_POLE_ZERO, FIRMWARE_DELAY_S, "heave_pole_zero.bin");
+#ifdef FIRMWARE_OBSERVER
+  failed |= run_pass("observer", OBSERVER_PASS, 0, "heave_observer.bin");
+#endif
 #ifdef HEAVEKIT_HIGHER_ORDER_HEADER
   failed |= run_pass("cascade_higher_order", -HEAVEKIT_HIGHER_ORDER - 1, 0, 0);
   failed |= run_pass("adaptive_higher_order", HEAVEKIT_HIGHER_ORDER, FIRMWARE_DELAY_S, "heave_higher_order.bin");

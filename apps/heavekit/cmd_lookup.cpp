@@ -36,7 +36,7 @@ Command add_lookup_command(CLI::App& root) {
     DesignCli design;
     std::string tables = "tables/heave_tables.json";
     std::string higher_order_tables = "tables/heave_higher_order.json";
-    bool json = false;
+    bool json = false, response = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* app = root.add_subcommand(
@@ -47,6 +47,8 @@ Command add_lookup_command(CLI::App& root) {
                                  "the higher-order family's table JSON (skipped when the default is absent)")
                      ->capture_default_str();
   app->add_flag("--json", opt->json, "print JSON (the shape of optimize --json, plus status)");
+  app->add_flag("--response", opt->response,
+                "with --json: the higher order's response at 300 log-spaced ω in 0.01-10 rad/s (as `response` gives it)");
   auto run = [opt, higher]() {
     opt->design.finalize();
     const bool with_higher_order = higher->count() || std::filesystem::exists(opt->higher_order_tables);
@@ -89,6 +91,18 @@ Command add_lookup_command(CLI::App& root) {
                            {"spectral_rms_m", e.ok ? std::sqrt(e.total_m2()) : NAN},
                            {"lookup", "nearest (ν, β) grid point, frequencies scaled by ωp"},
                            {"tables", t.generated}};
+      if (opt->response) {
+        const TransferFunction h = f.transfer_function();
+        std::vector<double> omega;
+        for (int i = 0; i < 300; ++i) omega.push_back(0.01 * std::pow(1000.0, i / 299.0));
+        nlohmann::json& r = j["higher_order"]["response"];
+        r["omega_rad_s"] = omega;
+        r["phase_deg"] = phase_unwrapped_deg(h, omega);
+        for (double w : omega) {
+          r["magnitude_db"].push_back(20.0 * std::log10(h.magnitude(w)));
+          r["rel_error"].push_back(relative_error(h, w));
+        }
+      }
       std::ostringstream text;
       text << "higher order " << f.order() << " (nearest table point): spectral rms " << std::sqrt(e.total_m2())
            << " m on the point's JONSWAP sea; pole pairs (ω rad/s, ζ):";

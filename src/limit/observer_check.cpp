@@ -30,8 +30,10 @@ namespace {
 using Complex = std::complex<double>;
 constexpr std::size_t n = runtime::ObserverDesign::states;
 
+}  // namespace
+
 // G at z = e^{jωT}, by Gaussian elimination on the 13 × 13 complex system.
-Complex response(const runtime::ObserverDesign& d, double w, double T) {
+Complex observer_response(const runtime::ObserverDesign& d, double w, double T) {
   Complex a[n][n + 1];
   const Complex z_inv = std::polar(1.0, -w * T);
   for (std::size_t i = 0; i < n; ++i) {
@@ -57,8 +59,6 @@ Complex response(const runtime::ObserverDesign& d, double w, double T) {
   for (std::size_t i = 0; i < n; ++i) g += d.Cp(0, i) * a[i][n] / a[i][i];
   return g;
 }
-
-}  // namespace
 
 ObserverCheck check_observer(const ObserverCheckOptions& o) {
   if (const std::string m = o.validate(); !m.empty()) throw std::invalid_argument(m);
@@ -94,7 +94,7 @@ ObserverCheck check_observer(const ObserverCheckOptions& o) {
   double sea = 0.0, noise = 0.0;
   for (int i = 0; i < points; ++i) {
     const double w = std::exp(a + (b - a) * (i + 0.5) / points), dw = w * (b - a) / points;
-    const Complex g = response(r.design, w, T);
+    const Complex g = observer_response(r.design, w, T);
     if (w >= lo && w <= hi) sea += std::norm(1.0 + w * w * g) * density(w) * dw;
     noise += std::norm(g) * o.sigma2 / M_PI * dw;
   }

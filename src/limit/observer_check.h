@@ -7,6 +7,7 @@
 //     e² = ∫_band |1 + ω² G|² S(ω) dω + (1/π) ∫_0^{π fs} |G|² σn² dω,
 // the first the sea the filter misses, the second the noise it passes (σn² two-sided,
 // core/units.h). Sampled heave at 100 Hz is the continuous heave there: no aliasing term.
+#include <complex>
 #include <functional>
 #include <string>
 
@@ -39,5 +40,8 @@ struct ObserverCheck {
 };
 
 ObserverCheck check_observer(const ObserverCheckOptions& options);
+
+// The steady observer as a filter, acceleration to heave: G(e^{jωT}) above, T = 1/fs [s].
+std::complex<double> observer_response(const runtime::ObserverDesign& design, double omega_rad_s, double sample_period_s);
 
 }  // namespace heavekit::limit

@@ -75,15 +75,17 @@ struct ObserverOptions {
   T fit_error_limit = T(2);          // RMS log error (set_fit_error): 0.3–1.5 on every scenario, measured
   T refit_ratio = T(1.3);           // once settled, fit again only when the model's error has grown by this since adopted
   std::size_t cold_starts = 3;      // starts of a cold fit (young spectra, a jump)
-  T switch_gain = T(1.5);           // a new model must cut the fit's error by this factor to take over (unless the sea jumped)      // relative RMS spectral error beyond which heave_model_misfit is raised
+  T switch_gain = T(1.5);           // a new model must cut the fit's error by this factor to take over (unless the sea jumped)
   T time_varying_max_s = T(900);    // the time-varying gain's longest run
   T bias_settle_factor = T(4);      // steady again when P's bias variance is within this of the steady one
-  T firm_fraction = T(0.5);
-  T bias_step_firm_s = T(20);
+  // heave_settling clears at a 1σ below this × max(5 cm, 5 % Ap). At 0.5 it never cleared on
+  // long-swell at Tp 16 s or bimodal (1σ about 3 cm against 6.3 cm), whose RMS is inside that.
+  T firm_fraction = T(0.75);
+  T bias_step_firm_s = T(20);       // heave_bias_step stays at least this long after a detection
   T innovation_test_sigmas = T(5);
   T innovation_gate = T(2);
   T grow_window_s = T(3);           // watch_innovations: their variance over this
-  T grow_ratio = T(6);              // beyond this × the model's, the sea has outgrown the model       // heave_bias_step stays at least this long after a detection         // heave_settling clears at a 1σ below this × max(5 cm, 5 % Ap)
+  T grow_ratio = T(6);              // beyond this × the model's, the sea has outgrown the model
   bool adapt = true;                // false: the model stays the default's (or use_model's)
   SeaStateOptions<T> sea;           // sample_rate_hz and sigma2 are taken from above
   BiasStepOptions<T> bias_steps;
@@ -129,7 +131,7 @@ class HeaveObserver {
     bias_steps_detected_ = 0;
     last_bias_step_m_s2_ = last_bias_step_sample_ = T(0);
     measured_model_ = full_window_model_ = refused_ = misfit_ = false;
-    fit_error_ = adopted_misfit_ = INFINITY;
+    fit_error_ = adopted_misfit_ = HUGE_VAL;
     bias_step_left_ = 0;
     snapshot_count_ = 0;
     sea_growths_ = 0;
@@ -523,7 +525,7 @@ class HeaveObserver {
     // switching more often lost more than the better fits gained (measured: 12 runs, the
     // provisional spectrum's model kept as well, 0.0240 against 0.0246 m on constant-bias).
     if (keep_possible && kept.misfit <= double(o_.switch_gain) * best.misfit) return set_fit_error(kept);
-    refused_ = !(best.misfit < INFINITY) || !(best.m0_ratio > 0.5 && best.m0_ratio < 2.0);
+    refused_ = !(best.misfit < HUGE_VAL) || !(best.m0_ratio > 0.5 && best.m0_ratio < 2.0);
     if (refused_) return;
     const ObserverDesign d = design_observer(best.model, design_options_);
     if (!d.valid) {
@@ -631,7 +633,7 @@ class HeaveObserver {
   bool bias_step_open_ = false;
   T last_bias_step_m_s2_ = T(0), last_bias_step_sample_ = T(0);
   bool measured_model_ = false, full_window_model_ = false, refused_ = false, misfit_ = false;
-  double fit_error_ = INFINITY, adopted_misfit_ = INFINITY;
+  double fit_error_ = HUGE_VAL, adopted_misfit_ = HUGE_VAL;
   double designed_omega_p_ = 0.63, designed_amplitude_ = 1.0;
 };
 

@@ -123,8 +123,8 @@ struct SpectrumNodes {
 
 struct SeaModelFitResult {
   SeaModel model;
-  double misfit = INFINITY;           // J / Σ Δω_i Φ_i
-  double spectrum_rel_rms_error = INFINITY;  // √(Σ Δω (|F|² − Φ)² / Σ Δω Φ²)
+  double misfit = HUGE_VAL;            // J / Σ Δω_i Φ_i
+  double spectrum_rel_rms_error = HUGE_VAL;   // √(Σ Δω (|F|² − Φ)² / Σ Δω Φ²)
   double m0_ratio = 0.0;              // Σ Δω |F|² / Σ Δω Φ over the nodes
   int evaluations = 0;
 };
@@ -186,7 +186,7 @@ class SeaModelFitter {
     }
     r.spectrum_rel_rms_error = std::sqrt(error / target);
     r.m0_ratio = fitted / total;
-    if (!std::isfinite(r.spectrum_rel_rms_error)) r.misfit = INFINITY;
+    if (!std::isfinite(r.spectrum_rel_rms_error)) r.misfit = HUGE_VAL;
     return r;
   }
 
@@ -238,7 +238,7 @@ class SeaModelFitter {
     if (jacobian)
       for (int j = 0; j < P; ++j)
         for (int k = 0; k < j; ++k) normal_(k, j) = normal_(j, k);
-    return std::isfinite(cost) ? cost : INFINITY;
+    return std::isfinite(cost) ? cost : HUGE_VAL;
   }
 
   double floor_ = 0.0, scale_ = 1.0;
