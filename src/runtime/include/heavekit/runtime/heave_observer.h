@@ -318,22 +318,27 @@ class HeaveObserver {
   T advance(T u, bool good, std::size_t index) noexcept {
     const bool steady = !time_varying_;
     const T innovation = steady ? gains_.step(xt_, u, good) : T(advance_time_varying(double(u), good));
-    // A time-varying gain whose heave variance is near the steady one (a lone rejected sample,
-    // most switches) is as good as steady for a listener's sums.
-    const double steady_var = design_.heave_sd_m * design_.heave_sd_m;
-    const bool firm = full_window_model_ && (steady || heave_var_ <= 1.2 * steady_var);
-    for (ObserverListener<T>* l = listeners_; l; l = l->next_listener) l->on_sample(index, gains_.heave(xt_), innovation, firm);
+    if (listeners_) {
+      // A time-varying gain whose heave variance is near the steady one (a lone rejected
+      // sample, most switches) is as good as steady for a listener's sums.
+      const double steady_var = design_.heave_sd_m * design_.heave_sd_m;
+      const bool firm = full_window_model_ && (steady || heave_var_ <= 1.2 * steady_var);
+      const T heave = gains_.heave(xt_);
+      for (ObserverListener<T>* l = listeners_; l; l = l->next_listener) l->on_sample(index, heave, innovation, firm);
+    }
     return steady ? innovation : T(NAN);
   }
 
-  // In double: x and P, the gain from P (Joseph's form keeps P symmetric and positive).
+  // In double: x and P, the gain from P. P stays exactly symmetric: its propagation and its
+  // update are computed on the upper triangle and mirrored.
   double advance_time_varying(double u, bool good) noexcept {
     double next[n], innovation = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      double s = 0.0;
-      for (std::size_t j = 0; j < n; ++j) s += design_.Phi(i, j) * x_[j];
-      next[i] = s;
+    for (std::size_t r = 0; r + 1 < n; r += 2) {  // Φ's pattern, a section's two rows at once (steady_kalman.h)
+      double a = 0.0, b = 0.0;
+      for (std::size_t j = 0; j < r + 2; ++j) a += design_.Phi(r, j) * x_[j], b += design_.Phi(r + 1, j) * x_[j];
+      next[r] = a, next[r + 1] = b;
     }
+    next[n - 1] = design_.Phi(n - 1, n - 1) * x_[n - 1];
     propagate_covariance();
     if (good) {
       double ph[n], hph = design_.R;
@@ -346,8 +351,7 @@ class HeaveObserver {
       }
       for (std::size_t i = 0; i < n; ++i) next[i] += ph[i] / hph * innovation;
       for (std::size_t i = 0; i < n; ++i)  // P − PHᵀHP/S: exact for the optimal gain
-        for (std::size_t j = 0; j < n; ++j) P_(i, j) -= ph[i] * ph[j] / hph;
-      symmetrize(P_);
+        for (std::size_t j = i; j < n; ++j) P_(i, j) = P_(j, i) = P_(i, j) - ph[i] * ph[j] / hph;
     }
     for (std::size_t i = 0; i < n; ++i) x_[i] = next[i], xt_[i] = T(next[i]);
     ++time_varying_samples_;
@@ -398,23 +402,26 @@ class HeaveObserver {
   // the bias row only itself), the upper triangle computed and mirrored: about a third of the
   // dense products (2.2 µs a sample before, on the host).
   void propagate_covariance() noexcept {
-    double (&M)[n][n] = workspace_;  // Φ P
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t last = i + 1 < n ? (i | 1u) + 1 : n;
-      const std::size_t first = i + 1 < n ? 0 : n - 1;
+    double (&M)[n][n] = workspace_;  // Φ P, a section's two rows at once
+    for (std::size_t r = 0; r + 1 < n; r += 2)
       for (std::size_t k = 0; k < n; ++k) {
-        double s = 0.0;
-        for (std::size_t j = first; j < last; ++j) s += design_.Phi(i, j) * P_(j, k);
-        M[i][k] = s;
+        double a = 0.0, b = 0.0;
+        for (std::size_t j = 0; j < r + 2; ++j) a += design_.Phi(r, j) * P_(j, k), b += design_.Phi(r + 1, j) * P_(j, k);
+        M[r][k] = a, M[r + 1][k] = b;
       }
-    }
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t k = i; k < n; ++k) {
+    for (std::size_t k = 0; k < n; ++k) M[n - 1][k] = design_.Phi(n - 1, n - 1) * P_(n - 1, k);
+    for (std::size_t r = 0; r < n; r += 2)  // rows r and r + 1 of M Φᵀ + Qd together, k ≥ the row
+      for (std::size_t k = r; k < n; ++k) {
         const std::size_t last = k + 1 < n ? (k | 1u) + 1 : n;
         const std::size_t first = k + 1 < n ? 0 : n - 1;
-        double s = design_.Qd(i, k);
-        for (std::size_t j = first; j < last; ++j) s += M[i][j] * design_.Phi(k, j);
-        P_(i, k) = P_(k, i) = s;
+        const bool both = r + 1 < n && k > r;
+        double a = design_.Qd(r, k), b = both ? design_.Qd(r + 1, k) : 0.0;
+        for (std::size_t j = first; j < last; ++j) {
+          a += M[r][j] * design_.Phi(k, j);
+          if (both) b += M[r + 1][j] * design_.Phi(k, j);
+        }
+        P_(r, k) = P_(k, r) = a;
+        if (both) P_(r + 1, k) = P_(k, r + 1) = b;
       }
   }
 

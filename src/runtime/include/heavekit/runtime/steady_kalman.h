@@ -19,15 +19,17 @@ struct SteadyKalman {
       k[i] = T(d.K(i, 0)), h[i] = T(d.H(0, i)), cp[i] = T(d.Cp(0, i)), cv[i] = T(d.Cv(0, i));
     }
   }
-  // Φ is lower block triangular (observer_design.h): section k's rows reach columns ≤ 2k + 1,
-  // the bias row only itself: 61 of the 121 products.
+  // Φ is lower block triangular (observer_design.h): section k's two rows reach columns
+  // ≤ 2k + 1, the bias row only itself: 85 of the 169 products. The two rows of a section
+  // are summed together, each x[j] loaded once (a tenth less time than row by row, measured;
+  // each sum in the same order, so the same bits).
   T step(T (&x)[n], T u, bool good) const noexcept {  // returns the innovation (0 when not good)
+    static_assert(n % 2 == 1, "SteadyKalman: sections of two rows, and the bias last");
     T next[n];
-    for (std::size_t i = 0; i + 1 < n; ++i) {
-      const std::size_t last = (i | 1u) + 1;
-      T s = T(0);
-      for (std::size_t j = 0; j < last; ++j) s += phi[i][j] * x[j];
-      next[i] = s;
+    for (std::size_t r = 0; r + 1 < n; r += 2) {
+      T a = T(0), b = T(0);
+      for (std::size_t j = 0; j < r + 2; ++j) a += phi[r][j] * x[j], b += phi[r + 1][j] * x[j];
+      next[r] = a, next[r + 1] = b;
     }
     next[n - 1] = phi[n - 1][n - 1] * x[n - 1];
     T innovation = T(0);
