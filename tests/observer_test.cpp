@@ -10,6 +10,7 @@
 #include "../tables/heave_tables.hpp"
 #include "heavekit/runtime/heave_observer.h"
 #include "limit/wiener.h"
+#include "observer_support.h"
 #include "sim/evaluation.h"
 #include "sim/events.h"
 #include "sim/scenario.h"
@@ -77,12 +78,7 @@ TEST_CASE("the doubling Riccati solve agrees with the plain recursion, and the s
   fast.bias_walk_m2_s5 = 1e-14;  // the limit's bias: constant
   const runtime::ObserverDesign d100 = runtime::design_observer(m, fast);
   REQUIRE(d100.valid);
-  limit::LimitOptions lim;
-  lim.heave_density = [m](double w) { return m.power(w) / M_PI; };
-  lim.band_low_rad_s = 0.05, lim.band_high_rad_s = 12.0, lim.edge_taper = 0.0;
-  lim.sigma2 = fast.sigma2;
-  lim.fir_check = false;
-  const double wiener = limit::causal_limit(lim).causal_rms_m;
+  const double wiener = limit::causal_limit(test::model_limit_options(m, fast.sigma2)).causal_rms_m;
   WARN("Kalman steady 1σ " << d100.heave_sd_m << " m, Wiener limit of its model " << wiener << " m");
   // 1.5 % above it, measured (the sampled filter, the walk against a constant bias). Before the
   // model's low-pass it was 8 %: the acceleration tail's alias (docs/observer.md).

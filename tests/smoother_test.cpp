@@ -8,6 +8,7 @@
 
 #include "../tables/heave_tables.hpp"
 #include "heavekit/runtime/fixed_lag_smoother.h"
+#include "observer_support.h"
 #include "limit/wiener.h"
 #include "sim/evaluation.h"
 #include "sim/events.h"
@@ -29,12 +30,7 @@ TEST_CASE("the smoother's own error falls with the lag, to the delayed Wiener li
   o.bias_walk_m2_s5 = 1e-10;
   const runtime::ObserverDesign d = runtime::design_observer(m, o);
   REQUIRE(d.valid);
-  limit::LimitOptions lim;
-  lim.heave_density = [m](double w) { return m.power(w) / M_PI; };
-  lim.band_low_rad_s = 0.05, lim.band_high_rad_s = 12.0, lim.edge_taper = 0.0;
-  lim.sigma2 = o.sigma2;
-  lim.bias_random_walk_m2_s5 = o.bias_walk_m2_s5;
-  lim.fir_check = false;
+  limit::LimitOptions lim = test::model_limit_options(m, o.sigma2, o.bias_walk_m2_s5);
   double previous = d.heave_sd_m;
   for (double delay : {1.0, 2.0, 5.0, 10.0, 30.0, 60.0}) {
     static runtime::FixedLagSmoother<double, 6000> smoother(1.0, 100.0);
@@ -68,8 +64,7 @@ TEST_CASE("on constant-bias the smoother beats the FIR delayed output at D = 2 a
   const auto runs = sim::run_filters(view, trial.accelerometer_m_s2, rate, o);
   REQUIRE(runs.size() == 1);
   REQUIRE(runs[0].delayed.size() == 4);  // the FIR at 2 and 5 s, then the smoother at 2 and 5 s
-  sim::Window window = sim::fixed_window(sim::events_of(scenario), scenario.duration_s);
-  window.end_s -= 5.0;  // the last D: not produced yet
+  const sim::Window window = sim::fixed_window(sim::events_of(scenario), scenario.duration_s);
   // Measured (docs/observer.md): FIR 1.49× and 1.42×, the smoother 1.23× and 1.31× the delayed limit.
   for (std::size_t i = 0; i < 2; ++i) {
     const sim::DelayedRun& fir = runs[0].delayed[i];
@@ -80,8 +75,8 @@ TEST_CASE("on constant-bias the smoother beats the FIR delayed output at D = 2 a
     lim.delay_s = fir.delay_s;
     lim.fir_check = false;
     const double limit = limit::causal_limit(lim).delayed_rms_m;
-    const double fir_m = sim::rms_over(fir.heave_m, trial.truth.heave_m, rate, window, true);
-    const double smoothed_m = sim::rms_over(smoothed.heave_m, trial.truth.heave_m, rate, window, true);
+    const double fir_m = sim::rms_over_produced(fir.heave_m, trial.truth.heave_m, rate, window, true);
+    const double smoothed_m = sim::rms_over_produced(smoothed.heave_m, trial.truth.heave_m, rate, window, true);
     WARN("D " << fir.delay_s << " s: FIR " << fir_m / limit << "×, smoother " << smoothed_m / limit << "× the delayed limit");
     INFO("D " << fir.delay_s);
     CHECK(smoothed_m < fir_m);

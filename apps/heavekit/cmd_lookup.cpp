@@ -93,8 +93,7 @@ Command add_lookup_command(CLI::App& root) {
                            {"tables", t.generated}};
       if (opt->response) {
         const TransferFunction h = f.transfer_function();
-        std::vector<double> omega;
-        for (int i = 0; i < 300; ++i) omega.push_back(0.01 * std::pow(1000.0, i / 299.0));
+        const std::vector<double> omega = log_spaced(0.01, 10.0, 300);
         nlohmann::json& r = j["higher_order"]["response"];
         r["omega_rad_s"] = omega;
         r["phase_deg"] = phase_unwrapped_deg(h, omega);

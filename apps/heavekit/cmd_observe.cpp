@@ -82,8 +82,9 @@ Command add_observe_command(CLI::App& root) {
     if (o->response) {  // as `response` gives it: magnitude, unwrapped phase, e = |1 − (iω)² G|
       nlohmann::json& f = j["response"];
       double previous = 0.0, turns = 0.0;
-      for (int i = 0; i < 300; ++i) {
-        const double w = 0.01 * std::pow(1000.0, i / 299.0);
+      const std::vector<double> omega = log_spaced(0.01, 10.0, 300);
+      for (std::size_t i = 0; i < omega.size(); ++i) {
+        const double w = omega[i];
         const std::complex<double> g = limit::observer_response(r.design, w, 1.0 / o->rate);
         double phase = std::arg(g) * 180.0 / M_PI;
         if (i > 0) turns += std::round((previous - phase) / 360.0);

@@ -36,10 +36,7 @@ Command add_response_command(CLI::App& root) {
       throw std::invalid_argument("--points must be in [2, 1000000], got " + std::to_string(opt->points));
     const TransferFunction h = opt->filter.build();
 
-    std::vector<double> omega(static_cast<std::size_t>(opt->points));
-    const double ratio = std::log(opt->to / opt->from);
-    for (int i = 0; i < opt->points; ++i)
-      omega[static_cast<std::size_t>(i)] = opt->from * std::exp(ratio * i / (opt->points - 1));
+    const std::vector<double> omega = log_spaced(opt->from, opt->to, opt->points);
     const std::vector<double> phase = phase_unwrapped_deg(h, omega);
 
     std::ostringstream text;

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace heavekit::cli {
 
@@ -30,5 +31,9 @@ std::string design_table(const nlohmann::json& point);
 
 // Writes to stdout when path is empty or "-", else atomically to the file.
 void emit(const std::string& content, const std::string& path);
+
+// `points` frequencies from `from` to `to`, evenly spaced in log ω: the grid of `response`,
+// and of `observe`/`lookup --response` (0.01-10 rad/s, 300 points).
+std::vector<double> log_spaced(double from, double to, int points);
 
 }  // namespace heavekit::cli

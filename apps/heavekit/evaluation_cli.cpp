@@ -242,13 +242,7 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
     auto number = [](bool ok, double x) { return ok && std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
     for (const sim::DelayedRun& d : r.delayed) {
       const sim::DelayedScore s = sim::score_delayed(d, reference, rate, remove_reference_mean);
-      // The fixed window too, cut where the output ends (its last D not produced yet), so that
-      // two methods with their own settling compare on the same instants.
-      std::size_t produced = d.heave_m.size();
-      while (produced > 0 && std::isnan(d.heave_m[produced - 1])) --produced;
-      sim::Window same = window;
-      same.end_s = std::min(window.end_s, static_cast<double>(produced) / rate);
-      const double fixed = same.end_s > same.begin_s ? sim::rms_over(d.heave_m, reference, rate, same, remove_reference_mean) : NAN;
+      const double fixed = sim::rms_over_produced(d.heave_m, reference, rate, window, remove_reference_mean);
       f["delayed"].push_back({{"delay_s", d.delay_s},
                               {"method", d.method},
                               {"rms_fixed_window_m", number(true, fixed)},

@@ -2,6 +2,7 @@
 // usage or bad input, 1 internal failure.
 #include <unistd.h>
 
+#include <cmath>
 #include <csignal>
 #include <iostream>
 #include <stdexcept>
@@ -11,6 +12,13 @@
 #include "io/atomic_file.h"
 
 namespace heavekit::cli {
+std::vector<double> log_spaced(double from, double to, int points) {
+  std::vector<double> omega(static_cast<std::size_t>(points));
+  const double ratio = std::log(to / from);
+  for (int i = 0; i < points; ++i) omega[static_cast<std::size_t>(i)] = from * std::exp(ratio * i / (points - 1));
+  return omega;
+}
+
 void emit(const std::string& content, const std::string& path) {
   if (path.empty() || path == "-") {
     std::cout << content << std::flush;

@@ -87,4 +87,13 @@ double rms_over(const std::vector<double>& estimate, const std::vector<double>& 
   return Errors(estimate, reference, rate, remove_reference_mean).rms(window.begin_s, window.end_s);
 }
 
+double rms_over_produced(const std::vector<double>& estimate, const std::vector<double>& reference, double rate, const Window& window,
+                         bool remove_reference_mean) {
+  std::size_t produced = estimate.size();
+  while (produced > 0 && std::isnan(estimate[produced - 1])) --produced;
+  Window same = window;
+  same.end_s = std::min(window.end_s, static_cast<double>(produced) / rate);
+  return same.end_s > same.begin_s ? rms_over(estimate, reference, rate, same, remove_reference_mean) : NAN;
+}
+
 }  // namespace heavekit::sim

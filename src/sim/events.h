@@ -47,5 +47,10 @@ Window fixed_window(const std::vector<Event>& events, double duration_s);
 // RMS of e over the window.
 double rms_over(const std::vector<double>& estimate_m, const std::vector<double>& reference_m, double sample_rate_hz,
                 const Window& window, bool remove_reference_mean);
+// The same, the window cut where the estimate ends (a delayed output's last D, NaN: not
+// produced yet), so that outputs with their own settling compare on the same instants; NaN
+// when nothing of the window is left.
+double rms_over_produced(const std::vector<double>& estimate_m, const std::vector<double>& reference_m, double sample_rate_hz,
+                         const Window& window, bool remove_reference_mean);
 
 }  // namespace heavekit::sim
