@@ -168,8 +168,8 @@ for b in "${builds[@]}"; do
 done
 # The observer's images: its own line each, beside its image's bare pole-zero cascade.
 {
-  printf '\n%-15s | %8s %10s %7s | %6s %11s %11s\n' observer obs obs_worst "x casc" fits fit_mean fit_worst
-  printf '%-15s | %-27s | %-30s\n' "" "instructions per sample" "samples holding a spectrum fit"
+  printf '\n%-15s | %8s %10s %7s | %7s %11s %11s | %8s %7s\n' observer obs obs_worst "x casc" designs design_mean design_worst all "x casc"
+  printf '%-15s | %-27s | %-31s | %-16s\n' "" "sample: instructions" "re-designs, between samples" "amortized, both"
 } >> "$report"
 for b in "${builds[@]}"; do
   read -r name cpu real opt fft ho flash ram obs <<< "$b"
@@ -180,10 +180,13 @@ for b in "${builds[@]}"; do
   o_mean=$(instr "$(field "$run" observer ticks_total)" "$(field "$run" observer samples)")
   o_worst=$(instr "$(field "$run" observer ticks_worst)" 1)
   casc=$(instr "$(field "$run" cascade_pole_zero ticks_total)" "$(field "$run" cascade_pole_zero samples)")
-  fits=$(field "$run" observer fit_samples)
-  printf '%-15s | %8s %10s %7s | %6s %11s %11s\n' "$name" "$o_mean" "$o_worst" \
-    "$(awk -v a="$o_mean" -v b="$casc" 'BEGIN { if (b > 0) printf "%.1f", a / b; else print "-" }')" "${fits:--}" \
-    "$(instr "$(field "$run" observer fit_ticks_total)" "$fits")" "$(instr "$(field "$run" observer fit_ticks_worst)" 1)" >> "$report"
+  designs=$(field "$run" observer designs)
+  ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (b > 0 && a != "-") printf "%.1f", a / b; else print "-" }'; }
+  step_ticks=$(field "$run" observer ticks_total) design_ticks=$(field "$run" observer design_ticks_total)
+  all=$(instr "$(( ${step_ticks:-0} + ${design_ticks:-0} ))" "$(field "$run" observer samples)")
+  printf '%-15s | %8s %10s %7s | %7s %11s %11s | %8s %7s\n' "$name" "$o_mean" "$o_worst" "$(ratio "$o_mean" "$casc")" "${designs:--}" \
+    "$(instr "$(field "$run" observer design_ticks_total)" "$designs")" "$(instr "$(field "$run" observer design_ticks_worst)" 1)" \
+    "$all" "$(ratio "$all" "$casc")" >> "$report"
 done
 cat "$report"
 cat <<'NOTE'
@@ -194,8 +197,10 @@ with it (D = 30 s); each amortized over the record (its FFTs and re-designs incl
 the most expensive single sample. Instructions per sample under QEMU -icount, not cycles.
 max_diff: the largest heave difference from the host build of the same firmware (real-time and
 delayed outputs, every family) [m]. observer: the observer family with its fixed-lag smoother at
-D = 5 s (observer_pass.cpp), amortized; x casc: over the same image's bare pole-zero cascade;
-fit_*: the samples that held a spectrum fit and re-design, in software double on the M4F.
+D = 5 s (observer_pass.cpp), its re-designs in the background: obs, the sample's own work
+(what an interrupt runs), amortized and at worst; design_*: the re-designs (spectrum fits and
+Riccati solve, in software double on the M4F), run between samples as a main loop would; all:
+both, amortized; x casc: over the same image's bare pole-zero cascade.
 Per build and family:
 NOTE
 for f in "$out"/*/compare_*.txt; do echo "  $(basename "$(dirname "$f")") $(basename "$f" .txt | sed 's/compare_//'): $(cat "$f")"; done

@@ -64,6 +64,10 @@ bool run_one(const char* name) {
   smoother = runtime::FixedLagSmoother<T, 512>(T(5), T(100));
   observer.attach(smoother);
   std::size_t smoothed_valid = 0;
+  runtime::ObserverOptions<T> background_options;
+  background_options.background_design = true;
+  static runtime::HeaveObserver<T> background{background_options};  // its worker run after each sample, under the counter too
+  background = runtime::HeaveObserver<T>(background_options);
   runtime::FilterCoefficients<T> ch = runtime::make_coefficients(runtime::FilterDesign<T>{}, T(0.01), T(0.63));
   runtime::DiscreteHeaveFilter<T> filter_higher;
   runtime::FilterCoefficients<T> c = runtime::make_coefficients(runtime::FilterDesign<T>{}, T(0.01), T(0.63));
@@ -99,6 +103,8 @@ bool run_one(const char* name) {
     delayed_valid += !(late.status & runtime::heave_settling);
     const auto observed = observer.step(a_z);
     finite = finite && std::isfinite(observed.heave_m) && std::isfinite(observed.heave_rate_m_s);
+    finite = finite && std::isfinite(background.step(a_z).heave_m);
+    background.run_pending_design();
     const auto smoothed = smoother.step(observed);
     finite = finite && std::isfinite(smoothed.heave_m);
     smoothed_valid += !(smoothed.status & runtime::heave_settling);
@@ -114,7 +120,7 @@ bool run_one(const char* name) {
   // At least the step (the stuck sensor's first 200 samples, not yet known to be stuck,
   // are a jump as well).
   const bool detected = adaptive.bias_steps_detected() >= 1 && adaptive_higher.bias_steps_detected() >= 1 &&
-                        observer.bias_steps_detected() >= 1 && observer.fits() >= 10;
+                        observer.bias_steps_detected() >= 1 && observer.fits() >= 10 && background.fits() >= 10;
   // The delayed output designed and running for most of the record: valid once the
   // estimator's window is full (about 9 of the record's 33 minutes).
   // The observer's smoother only where the observer's model is firm: on this record of one

@@ -3,9 +3,9 @@
  * heavekit_record), runs the bare cascade and then the whole adaptive filter with its
  * delayed output for each family this build carries (and the pole-zero filter without
  * it: realtime_pole_zero), and, built with FIRMWARE_OBSERVER, the observer family with its
- * fixed-lag smoother at D = 5 s (observer_pass.h; its samples that held a spectrum fit are
- * counted apart: fit_*), writes the heave it gets to heave_<family>.bin, and prints one
- * line per pass of instruction counts:
+ * fixed-lag smoother at D = 5 s (observer_pass.h; the sample's work is timed as the rest,
+ * its re-designs, run after the sample as a main loop would, apart: design_*), writes the
+ * heave it gets to heave_<family>.bin, and prints one line per pass of instruction counts:
  *
  *   pass=<name> samples=<n> ticks_total=<t> ticks_worst=<w> worst_sample=<k> status_or=<s>
  *
@@ -111,8 +111,8 @@ static int run_pass(const char* name, int family, int delay_s, const char* out_n
   uint64_t total = 0;
   uint32_t worst = 0, worst_at = 0, k = 0;
   unsigned status_or = 0;
-  uint64_t fit_total = 0; /* the samples that held a spectrum fit (the observer's re-designs) */
-  uint32_t fit_samples = 0, fit_worst = 0;
+  uint64_t design_total = 0; /* the observer's re-designs, run between samples (its worker) */
+  uint32_t designs = 0, design_worst = 0;
   /* The counter's own cost: two reads back to back. */
   const unsigned long c0 = board_ticks();
   const uint32_t overhead = (uint32_t)(board_ticks() - c0);
@@ -125,14 +125,7 @@ static int run_pass(const char* name, int family, int delay_s, const char* out_n
       const unsigned long t0 = board_ticks();
       if (family == OBSERVER_PASS) {
 #ifdef FIRMWARE_OBSERVER
-        const unsigned long fits = observer_fits();
         status_or |= observer_step(input[i], &heave, &late);
-        if (observer_fits() != fits) {
-          const uint32_t held = (uint32_t)(board_ticks() - t0) - overhead;
-          fit_total += held;
-          ++fit_samples;
-          if (held > fit_worst) fit_worst = held;
-        }
 #endif
       } else if (family >= 0) {
         const heavekit_output y = heavekit_step(&filter, input[i]);
@@ -148,6 +141,17 @@ static int run_pass(const char* name, int family, int delay_s, const char* out_n
         worst = dt;
         worst_at = k;
       }
+#ifdef FIRMWARE_OBSERVER
+      if (family == OBSERVER_PASS) { /* the main loop's share: a waiting re-design, after the sample */
+        const unsigned long d0 = board_ticks();
+        if (observer_run_design()) {
+          const uint32_t held = (uint32_t)(board_ticks() - d0) - overhead;
+          design_total += held;
+          ++designs;
+          if (held > design_worst) design_worst = held;
+        }
+      }
+#endif
       output[2 * i] = heave;
       output[2 * i + 1] = late;
     }
@@ -164,10 +168,10 @@ static int run_pass(const char* name, int family, int delay_s, const char* out_n
   print_pair("worst_sample=", worst_at);
   print_pair("status_or=", status_or);
   print_pair("stack_bytes=", board_stack_used_bytes());
-  if (fit_samples) {
-    print_pair("fit_samples=", fit_samples);
-    print_pair("fit_ticks_total=", fit_total);
-    print_pair("fit_ticks_worst=", fit_worst);
+  if (designs) {
+    print_pair("designs=", designs);
+    print_pair("design_ticks_total=", design_total);
+    print_pair("design_ticks_worst=", design_worst);
   }
   board_print("\n");
   return k == h.count ? 0 : 1;

@@ -1,6 +1,8 @@
 // The observer family on the controller: HeaveObserver in heavekit_real (float on the M4F,
 // its design and time-varying covariance in software double there) with its fixed-lag
-// smoother at D = 5 s attached, for the firmware's instruction counts.
+// smoother at D = 5 s attached, for the firmware's instruction counts. Its re-designs run
+// in the background (ObserverOptions::background_design): observer_step is what a sample
+// interrupt runs, observer_run_design what the main loop runs between samples.
 #include "observer_pass.h"
 
 #include <new>
@@ -31,6 +33,7 @@ extern "C" void observer_start(heavekit_real sample_rate_hz, heavekit_real sigma
   ObserverOptions<Real> o;
   o.sample_rate_hz = sample_rate_hz;
   o.sigma2 = sigma2_m2_s3;
+  o.background_design = true;
   observer = new (observer_bytes) Observer(o);
   smoother = new (smoother_bytes) Smoother(Real(FIRMWARE_OBSERVER_DELAY_S), sample_rate_hz);
   observer->attach(*smoother);
@@ -43,5 +46,7 @@ extern "C" unsigned observer_step(heavekit_real a_z_m_s2, heavekit_real* heave_m
   *late_m = late.heave_m;
   return now.status;
 }
+
+extern "C" int observer_run_design(void) { return observer && observer->run_pending_design() ? 1 : 0; }
 
 extern "C" unsigned long observer_fits(void) { return observer ? static_cast<unsigned long>(observer->fits()) : 0ul; }

@@ -62,6 +62,10 @@ void EvaluationCli::add_to(CLI::App& app, const std::string& series_flag) {
       ->capture_default_str();
   app.add_flag("--no-transient-correction", no_transient_correction,
                "run the filters without the runtime's power-on and bias-step corrections (for comparison)");
+  app.add_option("--design-latency", design_latency_s,
+                 "S: the observer's re-designs in the background, each taking over S seconds after it is asked for, "
+                 "as on a controller whose worker takes that long (0-600 s; default: within the sample)")
+      ->check(finite_in(0, 600));
   app.add_option("--delay", delays,
                  "D[,D2,...]: also each filter's delayed heave, estimating the heave D seconds ago (1-600 s; runtime/delayed_heave.h)")
       ->check(CLI::Validator([](std::string& text) { return text.empty() ? std::string("--delay is empty") : std::string(); },
@@ -109,6 +113,7 @@ sim::RunOptions EvaluationCli::run_options() const {
   o.estimator_window = estimator_window;
   o.settling_cycles = settling_cycles;
   o.transient_correction = !no_transient_correction;
+  o.design_latency_s = design_latency_s;
   if (!delays.empty())
     for (const std::string& item : split_comma_list(delays, "--delay")) {
       std::size_t used = 0;
@@ -225,6 +230,8 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
     nlohmann::json& f = report["filters"][r.name()];
     const double fixed = sim::rms_over(r.heave_m, reference, rate, window, remove_reference_mean);
     f["rms_fixed_window_m"] = std::isfinite(fixed) ? nlohmann::json(fixed) : nlohmann::json();
+    const double within = sim::within_spec_share_over(r.heave_m, reference, rate, window, remove_reference_mean);
+    f["within_spec_fixed_window_pct"] = std::isfinite(within) ? nlohmann::json(100.0 * within) : nlohmann::json();
     f["events"] = nlohmann::json::array();
     auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
     for (const sim::EventScore& e : sim::score_events(r.heave_m, reference, rate, events, remove_reference_mean))
@@ -286,6 +293,7 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
                    {"estimator_window_samples", options.estimator_window},
                    {"settling_cycles", options.settling_cycles},
                    {"transient_correction", options.transient_correction},
+                   {"design_latency_s", options.design_latency_s >= 0.0 ? nlohmann::json(options.design_latency_s) : nlohmann::json()},
                    {"sample_rate_hz", rate},
                    {"samples", accelerometer.size()},
                    {"tables", tables.generated}};

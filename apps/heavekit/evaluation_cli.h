@@ -27,6 +27,7 @@ struct EvaluationCli {
   bool offline = false;     // --offline: score and write the offline smoother too
   std::string series_path;  // time series CSV, empty: none
   double series_rate_hz = 10.0;
+  double design_latency_s = -1.0;  // --design-latency: the observer's re-designs in the background
 
   // series_flag: the option naming the time-series file ("--csv" in simulate).
   void add_to(CLI::App& app, const std::string& series_flag);

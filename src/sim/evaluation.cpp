@@ -24,6 +24,8 @@ std::string RunOptions::validate() const {
     return "estimator window must be 256, 512, 1024 or 2048 samples, got " + std::to_string(estimator_window);
   for (double d : delays_s)
     if (!(d >= 1.0 && d <= 600.0)) return "delay must be in [1, 600] s, got " + std::to_string(d);
+  if (!(design_latency_s == -1.0 || (design_latency_s >= 0.0 && design_latency_s <= 600.0)))
+    return "design latency must be in [0, 600] s (or -1: within the sample), got " + std::to_string(design_latency_s);
   return {};
 }
 
@@ -46,6 +48,19 @@ std::vector<std::unique_ptr<Smoother>> smoothers(runtime::HeaveObserver<double, 
     filter.attach(*out.back());
   }
   return out;
+}
+
+// The controller's worker, for the observer with background_design: it runs a re-design
+// `latency` samples after step() asked for it (the result takes over at the next step).
+template <class Filter>
+void serve_background_design(Filter&, long, long, long&) {}
+template <std::size_t N>
+void serve_background_design(runtime::HeaveObserver<double, N>& f, long k, long latency, long& asked) {
+  if (latency < 0 || !f.design_pending()) return;
+  if (asked < 0) asked = k;
+  if (k - asked < latency) return;
+  f.run_pending_design();
+  asked = -1;
 }
 
 // Every sample through `filter` (and the delayed outputs beside it), recorded.
@@ -73,8 +88,11 @@ void record(Filter& filter, const std::vector<double>& a, double rate, const Run
     run.heave_m[static_cast<std::size_t>(at)] = late.heave_m;
     run.status[static_cast<std::size_t>(at)] = late.status;
   };
+  const long latency = o.design_latency_s >= 0.0 ? std::lround(o.design_latency_s * rate) : -1;
+  long asked = -1;  // the sample at which the waiting background re-design was asked for
   for (std::size_t k = 0; k < a.size(); ++k) {
     const auto out = filter.step(a[k]);
+    serve_background_design(filter, static_cast<long>(k), latency, asked);
     for (std::size_t i = 0; i < delayed.size(); ++i) keep(r.delayed[i], delayed[i]->delay_s(), k, delayed[i]->step(filter, out));
     for (std::size_t i = 0; i < smoothed.size(); ++i)
       keep(r.delayed[delayed.size() + i], smoothed[i]->delay_s(), k, smoothed[i]->step(out));
@@ -132,6 +150,7 @@ FilterRun run_observer(const std::vector<double>& a, double rate, const RunOptio
   ao.default_amplitude_m = o.nominal_amplitude_m;
   shorter_window_proportions(ao, N);
   ao.bias_steps.enabled = o.transient_correction;
+  ao.background_design = o.design_latency_s >= 0.0;
   auto filter = std::make_unique<runtime::HeaveObserver<double, N>>(ao);
   FilterRun r;
   r.observer = true;

@@ -25,6 +25,10 @@ struct RunOptions {
   double settling_cycles = 16.0;        // the filter counts as settling for this many 1/ωc
   bool transient_correction = true;     // the runtime's power-on and bias-step corrections (false: as before them)
   std::vector<double> delays_s;         // delayed outputs to run beside each filter (runtime/delayed_heave.h), 1–600 s
+  // The observer's re-designs: < 0 within the sample (the default); ≥ 0 in the background
+  // (ObserverOptions::background_design), each taking over this long after step() asked for
+  // it, as on a controller whose worker needs that long for the fits and the Riccati solve.
+  double design_latency_s = -1.0;
 
   std::string validate() const;  // empty when valid
 };

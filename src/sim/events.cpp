@@ -96,4 +96,18 @@ double rms_over_produced(const std::vector<double>& estimate, const std::vector<
   return same.end_s > same.begin_s ? rms_over(estimate, reference, rate, same, remove_reference_mean) : NAN;
 }
 
+double within_spec_share_over(const std::vector<double>& estimate, const std::vector<double>& reference, double rate,
+                              const Window& window, bool remove_reference_mean) {
+  const Errors errors(estimate, reference, rate, remove_reference_mean);
+  const std::size_t a = errors.index(window.begin_s), b = errors.index(window.end_s);
+  if (b <= a) return NAN;
+  double mean = 0.0, square = 0.0;
+  for (std::size_t k = a; k < b; ++k) mean += reference[k] / static_cast<double>(b - a);
+  for (std::size_t k = a; k < b; ++k) square += (reference[k] - mean) * (reference[k] - mean);
+  const double tolerance = std::max(0.05, 0.05 * std::sqrt(2.0 * square / static_cast<double>(b - a)));
+  std::size_t within = 0;
+  for (std::size_t k = a; k < b; ++k) within += std::fabs(errors.e[k]) <= tolerance;
+  return static_cast<double>(within) / static_cast<double>(b - a);
+}
+
 }  // namespace heavekit::sim

@@ -52,5 +52,11 @@ double rms_over(const std::vector<double>& estimate_m, const std::vector<double>
 // when nothing of the window is left.
 double rms_over_produced(const std::vector<double>& estimate_m, const std::vector<double>& reference_m, double sample_rate_hz,
                          const Window& window, bool remove_reference_mean);
+// The share of the window's samples with |e| within max(5 cm, 5 % of the reference amplitude
+// √2·std over the window): the specification `Score::within_spec_share` reads from the
+// filter's own settled point, here on the same instants for every filter. NaN for an empty
+// window.
+double within_spec_share_over(const std::vector<double>& estimate_m, const std::vector<double>& reference_m,
+                              double sample_rate_hz, const Window& window, bool remove_reference_mean);
 
 }  // namespace heavekit::sim

@@ -26,8 +26,10 @@
 #include <cstddef>
 
 #include "heavekit/runtime/adaptive_heave_filter.h"
+#include "heavekit/runtime/design_handoff.h"
 #include "heavekit/runtime/innovation_step_test.h"
 #include "heavekit/runtime/observer_design.h"
+#include "heavekit/runtime/observer_redesign.h"
 #include "heavekit/runtime/sea_model_fit.h"
 #include "heavekit/runtime/spectrum_nodes.h"
 #include "heavekit/runtime/steady_kalman.h"
@@ -87,6 +89,11 @@ struct ObserverOptions {
   T grow_window_s = T(3);           // watch_innovations: their variance over this
   T grow_ratio = T(6);              // beyond this × the model's, the sea has outgrown the model
   bool adapt = true;                // false: the model stays the default's (or use_model's)
+  // true: step() does not fit or solve. It hands each re-design (the fits and the Riccati
+  // solve: 10⁷ instructions on an M7, 3·10⁸ on an M4F in software double) to
+  // run_pending_design(), which a lower-priority context calls (design_handoff.h), and the
+  // result takes over at the first step() after it is ready. false: step() runs it at once.
+  bool background_design = false;
   SeaStateOptions<T> sea;           // sample_rate_hz and sigma2 are taken from above
   BiasStepOptions<T> bias_steps;
   SeaModelFitOptions fit;
@@ -108,7 +115,9 @@ class HeaveObserver {
     reset();
   }
 
+  // Not while run_pending_design() runs: call it from the same context, or with the worker held.
   void reset() noexcept {
+    handoff_.set(DesignHandoff::idle);
     estimator_.reset();
     screen_.reset();
     detector_.configure(o_.bias_steps, o_.sample_rate_hz, o_.sigma2);
@@ -116,7 +125,7 @@ class HeaveObserver {
     design_options_.sigma2 = double(o_.sigma2);
     design_options_.bias_walk_m2_s5 = std::fmax(double(o_.bias_walk_m2_s5), double(o_.bias_walk_floor_m2_s5));
     shape_ = jonswap_shape(double(o_.jonswap_gamma));
-    SeaModel m = shape_at(double(o_.default_omega_p_rad_s), 1.0);
+    SeaModel m = shape_at(shape_, double(o_.default_omega_p_rad_s), 1.0);
     ObserverDesign d = design_observer(m, design_options_);
     if (d.valid && d.heave_rms_m > 0.0) {  // scaled to the default amplitude: Ap = √2 · RMS
       m.log_gain += std::log(double(o_.default_amplitude_m) / (std::sqrt(2.0) * d.heave_rms_m));
@@ -141,6 +150,10 @@ class HeaveObserver {
   }
 
   AdaptiveOutput<T> step(T a_z) noexcept {
+    if (handoff_.state() == DesignHandoff::ready) {  // a background re-design, done
+      finish_job();
+      handoff_.set(DesignHandoff::idle);
+    }
     const T u = a_z - o_.gravity_m_s2;
     unsigned status = 0;
     const SampleVerdict verdict = screen_.check(a_z, u);
@@ -209,6 +222,18 @@ class HeaveObserver {
     return true;
   }
 
+  // With background_design: a re-design is waiting for run_pending_design().
+  bool design_pending() const noexcept { return handoff_.state() == DesignHandoff::requested; }
+  // The worker's side: runs the waiting re-design, if any (fits and the Riccati solve; no
+  // heap, no exceptions), and returns whether it ran one. It touches only the job and the
+  // fitter, so step() may interrupt it at any point.
+  bool run_pending_design() noexcept {
+    if (handoff_.state() != DesignHandoff::requested) return false;
+    run_job();
+    handoff_.set(DesignHandoff::ready);
+    return true;
+  }
+
   // Feeds `listener` from now on: the design in use at once, then every sample and design.
   void attach(ObserverListener<T>& listener) noexcept {
     listener.next_listener = listeners_;
@@ -246,17 +271,6 @@ class HeaveObserver {
     return o;
   }
 
-  SeaModel shape_at(double omega_p, double peak_value) const noexcept {
-    SeaModel m = shape_;
-    const double log_scale = std::log(omega_p);
-    for (int k = 0; k < SeaModel::pairs; ++k) m.log_omega[k] += log_scale;
-    m.log_omega_zero += log_scale;
-    m.omega_lowpass *= omega_p;
-    m.log_gain = 0.0;
-    m.log_gain = 0.5 * std::log(std::fmax(peak_value, 1e-300) / m.power(omega_p));
-    return m;
-  }
-
   static double quadratic(const double (&c)[n], const ObserverDesign::Square& P) noexcept {
     double s = 0.0;
     for (std::size_t i = 0; i < n; ++i)
@@ -271,10 +285,12 @@ class HeaveObserver {
     return design_.P_prior + (-1.0 / s) * (ph * transpose(ph));
   }
 
-  void adopt(const ObserverDesign& d) noexcept {
+  // signature: the design's step signature when it was computed with it (a job's), else here.
+  void adopt(const ObserverDesign& d, const typename InnovationStepTest<T>::Signature* signature = nullptr) noexcept {
     design_ = d;
     gains_.set(d);
-    step_test_.configure(d, double(o_.sample_rate_hz), step_test_options());
+    if (signature) step_test_.configure(*signature, double(o_.sample_rate_hz), step_test_options());
+    else step_test_.configure(d, double(o_.sample_rate_hz), step_test_options());
     innovation_var_ = (d.H * d.P_prior * transpose(d.H))(0, 0) + d.R;
     fast_var_ = 0.0;
     fast_samples_ = 0;
@@ -390,6 +406,11 @@ class HeaveObserver {
     fast_var_ += a * (v * v - fast_var_);
     if (++fast_samples_ < grow_wait_samples_) return;  // two windows of data first
     if (!(fast_var_ > double(o_.grow_ratio) * innovation_var_)) return;
+    // Within the sample even with background_design: here seconds count. The growth's design
+    // handed to the worker 4 s late, the default model's waterbed (error gain 2 at half its
+    // peak) had grown a 3-m error by then, and the switch carried it for 30 s (realistic-mems
+    // at Tp 20 s: power-on peak 8 m against 2.3 m, measured). It is the Riccati solve alone.
+    if (handoff_.state() == DesignHandoff::requested) return;  // the worker holds the job: asked again next sample
     SeaModel m = model_;
     m.log_gain += 0.5 * std::log(fast_var_ / innovation_var_);
     const ObserverDesign d = design_observer(m, design_options_);
@@ -483,10 +504,19 @@ class HeaveObserver {
     const bool young = estimates_used_ <= young_estimates, jumped = std::fabs(omega_p - designed_omega_p_) > double(o_.jump_fraction) * designed_omega_p_ ||
                                                       std::fabs(amplitude - designed_amplitude_) > 2.0 * double(o_.jump_fraction) * designed_amplitude_;
     if (!young && !jumped && o_.redesign_every > 1 && estimates_used_ % o_.redesign_every != 0) return;
-    redesign(omega_p, amplitude, jumped);
-    // The model in use has met a full window's spectrum (switched to its fit, or kept as
-    // fitting it): from here its own 1σ is evidence for heave_settling.
-    if (measured_model_ && !refused_ && estimator_.spectrum_window_samples() == N) full_window_model_ = true;
+    if (handoff_.state() != DesignHandoff::idle) return;  // the last one still in the background: this spectrum is skipped
+    DesignJob& j = job_;
+    j.full_window = estimator_.spectrum_window_samples() == N;
+    if (!measured_nodes(estimator_, omega_p, double(o_.sigma2), double(o_.sea.omega_min_rad_s), j.nodes)) {
+      j.outcome = DesignJob::nothing, j.fitted = false;
+      return finish_job();
+    }
+    j.omega_p = omega_p, j.amplitude = amplitude;
+    j.keep_possible = measured_model_ && !jumped;  // a model to keep, on the sea it was fitted to
+    j.warm = j.keep_possible && estimates_used_ > young_estimates;
+    j.model = model_;
+    j.adopted_misfit = adopted_misfit_;
+    submit_job();
   }
 
   // The fit's own measure, as an RMS of ln(model/measured) over the band (floor included):
@@ -497,53 +527,39 @@ class HeaveObserver {
     misfit_ = !(fit_error_ <= double(o_.fit_error_limit));
   }
 
-  void redesign(double omega_p, double amplitude, bool jumped) noexcept {
-    SpectrumNodes<Nodes> nodes;
-    if (!measured_nodes(estimator_, omega_p, double(o_.sigma2), double(o_.sea.omega_min_rad_s), nodes)) return;
-    const double peak = nodes_peak(nodes);
-    // Cold (the JONSWAP shape at the measured peak) while young or after a jump; then warm,
-    // from the model in use alone (a cold fit each time doubled the re-design's cost and
-    // found no better model once settled, measured).
-    SeaModelFitResult best, kept;
-    const bool keep_possible = measured_model_ && !jumped;  // a model to keep, on the sea it was fitted to
-    if (keep_possible) kept = fitter_.assess(nodes, model_, o_.fit);
-    const bool warm = keep_possible && estimates_used_ > young_estimates;
-    if (warm) {  // the model in use still fits as well as when it was adopted: no fit needed
-      if (kept.misfit <= double(o_.refit_ratio) * adopted_misfit_) return set_fit_error(kept);
-    } else {  // from the JONSWAP shape, and from it narrowed and widened: LM finds local minima
-      best = fitter_.fit(nodes, shape_at(omega_p, peak), o_.fit);
-      for (int start = 1; start < int(o_.cold_starts); ++start) {
-        SeaModel m = shape_at(omega_p, peak);
-        const double spread = start % 2 ? 0.8 : 1.25;
-        for (int k = 0; k < SeaModel::pairs; ++k) m.log_omega[k] = std::log(omega_p) + spread * (m.log_omega[k] - std::log(omega_p));
-        m.log_gain = 0.0;
-        m.log_gain = 0.5 * std::log(peak / m.power(omega_p));
-        const SeaModelFitResult r = fitter_.fit(nodes, m, o_.fit);
-        if (r.misfit < best.misfit) best = r;
-      }
+  // A re-design in three parts: the job filled in step() (the spectrum's nodes, the sea
+  // state, the model in use), its run (observer_redesign.h: the fits and the Riccati solve,
+  // all the cost), and finish_job in step() (the switch). The run reads the job, the fitter
+  // and what reset() set, nothing step() changes, so it may run in the background.
+  using DesignJob = ObserverRedesign<T, Nodes>;
+  RedesignSettings redesign_settings() const noexcept {
+    return {o_.fit, double(o_.refit_ratio), double(o_.switch_gain), o_.cold_starts, double(o_.sample_rate_hz), design_options_, shape_};
+  }
+
+  void submit_job() noexcept {
+    if (o_.background_design) return handoff_.set(DesignHandoff::requested);
+    run_job();
+    finish_job();
+  }
+
+  void run_job() noexcept { job_.run(fitter_, redesign_settings()); }
+
+  void finish_job() noexcept {
+    const DesignJob& j = job_;
+    if (j.fitted) ++fits_;
+    if (j.outcome == DesignJob::keep) set_fit_error(j.fit);
+    if (j.outcome == DesignJob::refuse) refused_ = true;
+    if (j.outcome == DesignJob::adopt) {
+      refused_ = false;
+      set_fit_error(j.fit);
+      switch_to(j.model, j.design, &j.signature);
+      adopted_misfit_ = j.fit.misfit;
+      measured_model_ = true;
+      designed_omega_p_ = j.omega_p, designed_amplitude_ = j.amplitude;
     }
-    if (keep_possible) {
-      const SeaModelFitResult from_model = fitter_.fit(nodes, model_, o_.fit);
-      if (from_model.misfit < best.misfit) best = from_model;
-    }
-    ++fits_;
-    // Hysteresis: a sea that has not jumped keeps its model unless the new one fits the new
-    // spectrum clearly better: every switch costs a little (the mapping is not exact), and
-    // switching more often lost more than the better fits gained (measured: 12 runs, the
-    // provisional spectrum's model kept as well, 0.0240 against 0.0246 m on constant-bias).
-    if (keep_possible && kept.misfit <= double(o_.switch_gain) * best.misfit) return set_fit_error(kept);
-    refused_ = !(best.misfit < HUGE_VAL) || !(best.m0_ratio > 0.5 && best.m0_ratio < 2.0);
-    if (refused_) return;
-    const ObserverDesign d = design_observer(best.model, design_options_);
-    if (!d.valid) {
-      refused_ = true;
-      return;
-    }
-    set_fit_error(best);
-    switch_to(best.model, d);
-    adopted_misfit_ = best.misfit;
-    measured_model_ = true;
-    designed_omega_p_ = omega_p, designed_amplitude_ = amplitude;
+    // The model in use has met a full window's spectrum (switched to its fit, or kept as
+    // fitting it): from here its own 1σ is evidence for heave_settling.
+    if (measured_model_ && !refused_ && j.full_window) full_window_model_ = true;
   }
 
   // Bumpless: the new sea state is E[x | heave, rate, sea acceleration] under its stationary
@@ -579,13 +595,13 @@ class HeaveObserver {
     return true;
   }
 
-  void switch_to(const SeaModel& m, const ObserverDesign& d) noexcept {
+  void switch_to(const SeaModel& m, const ObserverDesign& d, const typename InnovationStepTest<T>::Signature* signature = nullptr) noexcept {
     T x[n];
     Matrix<ns, ns> conditional;
     const bool mapped = map_state(d, x, conditional);
     const double bias_var = P_post()(n - 1, n - 1);
     model_ = m;
-    adopt(d);
+    adopt(d, signature);
     for (std::size_t i = 0; i < n; ++i) xt_[i] = x[i];
     start_time_varying(bias_var, true);  // P: the sea's stationary covariance, made conditional below
     switching_ = true;
@@ -614,6 +630,8 @@ class HeaveObserver {
   SeaStateEstimator<T, N> estimator_;
   BiasStepDetector<T> detector_;
   SeaModelFitter<Nodes> fitter_;
+  DesignJob job_;
+  DesignHandoff handoff_;
   ObserverDesignOptions design_options_;
   SeaModel shape_, model_;
   ObserverDesign design_;

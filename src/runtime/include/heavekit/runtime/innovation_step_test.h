@@ -23,18 +23,19 @@ struct InnovationStepOptions {
 template <class T>
 class InnovationStepTest {
  public:
-  // The steady filter's innovations for a unit step of the measurement from rest, as block means.
-  void configure(const ObserverDesign& d, double sample_rate_hz, const InnovationStepOptions& o) noexcept {
-    o_ = o;
-    sample_rate_hz_ = sample_rate_hz;
+  static constexpr std::size_t SignatureBlocks = 64;  // up to 16 s at 100 Hz
+  using Signature = double[SignatureBlocks];
+
+  // The steady filter's innovations for a unit step of the measurement from rest, as block
+  // means: 1600 samples of the filter at 100 Hz, the most of what configure() costs, so a
+  // design made in the background (heave_observer.h) computes it there.
+  static void step_signature(const ObserverDesign& d, double sample_rate_hz, Signature& gb) noexcept {
     constexpr std::size_t n = ObserverDesign::states;
-    block_samples_ = std::size_t(std::fmax(1.0, std::round(0.25 * sample_rate_hz_)));
-    for (std::size_t w = 0; w < StepWindows; ++w)
-      step_windows_[w] = std::size_t(std::fmin(double(SignatureBlocks), std::round(o.windows_s[w] * sample_rate_hz_ / double(block_samples_))));
+    const std::size_t block = block_samples(sample_rate_hz);
     double x[n] = {}, next[n];
     for (std::size_t m = 0; m < SignatureBlocks; ++m) {
       double sum = 0.0;
-      for (std::size_t j = 0; j < block_samples_; ++j) {
+      for (std::size_t j = 0; j < block; ++j) {
         double nu = 1.0;
         for (std::size_t i = 0; i < n; ++i) {
           double s = 0.0;
@@ -45,8 +46,22 @@ class InnovationStepTest {
         for (std::size_t i = 0; i < n; ++i) x[i] = next[i] + d.K(i, 0) * nu;
         sum += nu;
       }
-      gb_[m] = sum / double(block_samples_);
+      gb[m] = sum / double(block);
     }
+  }
+
+  void configure(const ObserverDesign& d, double sample_rate_hz, const InnovationStepOptions& o) noexcept {
+    Signature gb;
+    step_signature(d, sample_rate_hz, gb);
+    configure(gb, sample_rate_hz, o);
+  }
+  void configure(const Signature& gb, double sample_rate_hz, const InnovationStepOptions& o) noexcept {
+    o_ = o;
+    sample_rate_hz_ = sample_rate_hz;
+    block_samples_ = block_samples(sample_rate_hz_);
+    for (std::size_t w = 0; w < StepWindows; ++w)
+      step_windows_[w] = std::size_t(std::fmin(double(SignatureBlocks), std::round(o.windows_s[w] * sample_rate_hz_ / double(block_samples_))));
+    for (std::size_t m = 0; m < SignatureBlocks; ++m) gb_[m] = gb[m];
     for (std::size_t w = 0; w < StepWindows; ++w) {
       gb2_[w] = 0.0;
       for (std::size_t m = 0; m < step_windows_[w]; ++m) gb2_[w] += gb_[m] * gb_[m];
@@ -142,7 +157,8 @@ class InnovationStepTest {
   }
 
  private:
-  static constexpr std::size_t SignatureBlocks = 64, BlockRing = 64, StepWindows = 3;  // up to 16 s at 100 Hz
+  static constexpr std::size_t BlockRing = 64, StepWindows = 3;
+  static std::size_t block_samples(double sample_rate_hz) noexcept { return std::size_t(std::fmax(1.0, std::round(0.25 * sample_rate_hz))); }
   InnovationStepOptions o_;
   double sample_rate_hz_ = 100.0;
   double gb_[SignatureBlocks] = {}, gb2_[StepWindows] = {}, z_var_[StepWindows] = {};
