@@ -39,7 +39,7 @@ builds=(
   "m4f-pz-O2-1024 m4 float  -O2 1024 no  524288  131072 no"
   "m4f-pz-O2-512  m4 float  -O2 512  no  524288  131072 no"
   "m4f-ho-O2      m4 float  -O2 2048 yes 524288  131072 no"
-  "m4f-obs-O2     m4 float  -O2 2048 no  524288  262144 yes"
+  "m4f-obs-O2     m4 float  -O2 2048 no  524288  393216 yes"
   "m7-ho-Os       m7 double -Os 2048 yes 2097152 524288 no"
   "m7-ho-O2       m7 double -O2 2048 yes 2097152 524288 yes"
 )
@@ -69,7 +69,7 @@ objects() {  # cc cxx board flags... (uses the caller's defs)
 build_one() {  # name cpu real opt fft ho flash ram obs
   local name=$1 cpu=$2 real=$3 opt=$4 fft=$5 ho=$6 flash=$7 ram=$8 obs=$9 dir="$out/$1"
   mkdir -p "$dir/target" "$dir/host"
-  local defs=(-DHEAVEKIT_C_FFT_SIZE=$fft -DHEAVEKIT_C_DELAY_SAMPLES=128) stack=()
+  local defs=(-DHEAVEKIT_C_FFT_SIZE=$fft -DHEAVEKIT_C_DELAY_SAMPLES=128) stack=(-Wl,--defsym=STACK_BYTES=24576)
   if [ "$obs" = yes ]; then defs+=(-DFIRMWARE_OBSERVER); stack=(-Wl,--defsym=STACK_BYTES=65536); fi
   if [ "$real" = double ]; then
     defs+=(-DHEAVEKIT_C_DOUBLE -DHEAVEKIT_TABLE_HEADER='"heave_tables_m7.hpp"')
@@ -97,8 +97,8 @@ build_one() {  # name cpu real opt fft ho flash ram obs
   )
 }
 
-run_one() {  # name cpu real
-  local name=$1 cpu=$2 real=$3 dir="$out/$1" machine
+run_one() {  # name cpu real obs
+  local name=$1 cpu=$2 real=$3 obs=$4 dir="$out/$1" machine
   case $cpu in m4) machine=mps2-an386 ;; m7) machine=mps2-an500 ;; esac
   ln -sf "$out/record_$real.bin" "$dir/target/record.bin"
   ln -sf "$out/record_$real.bin" "$dir/host/record.bin"
@@ -107,6 +107,11 @@ run_one() {  # name cpu real
       -semihosting-config enable=on,target=native -icount shift=6,align=off,sleep=off \
       -kernel firmware.elf > run.txt 2>&1) || { cat "$dir/target/run.txt"; echo "embedded: $name failed under QEMU"; return 1; }
   grep -q "firmware: done" "$dir/target/run.txt" || { cat "$dir/target/run.txt"; echo "embedded: $name did not finish"; return 1; }
+  # The stack is painted and its high-water mark read back: one that reached the end overflowed.
+  local linked=24576 used
+  [ "$obs" = yes ] && linked=65536
+  used=$(sed -n 's/.*stack_bytes=\([0-9]*\).*/\1/p' "$dir/target/run.txt" | sort -n | tail -1)
+  [ "${used:-0}" -lt "$linked" ] || { echo "embedded: $name used its whole stack ($used of $linked bytes): it overflowed"; return 1; }
 }
 
 field() { sed -n "s/.*pass=$2 \(.* \)\?$3=\([0-9]*\).*/\2/p" "$1"; }
@@ -119,7 +124,7 @@ for b in "${builds[@]}"; do
   (
     t0=$SECONDS
     build_one $name $cpu $real $opt $fft $ho $flash $ram $obs
-    run_one $name $cpu $real
+    run_one $name $cpu $real $obs
     echo "embedded: $name built and run in $((SECONDS - t0)) s"
   ) > "$out/$name.log" 2>&1 &
   pids+=("$!")

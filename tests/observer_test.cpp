@@ -44,6 +44,12 @@ TEST_CASE("the runtime fit follows a JONSWAP spectrum over its flanks and tail, 
   }
 }
 
+TEST_CASE("the compiled-in default JONSWAP shape is the runtime fit's, to the bit") {
+  const runtime::SeaModel fitted = runtime::jonswap_shape(3.3), compiled = runtime::jonswap_shape_default();
+  for (int i = 0; i < runtime::SeaModel::parameters; ++i) CHECK(compiled.parameter(i) == fitted.parameter(i));
+  CHECK(compiled.omega_lowpass == fitted.omega_lowpass);
+}
+
 TEST_CASE("the doubling Riccati solve agrees with the plain recursion, and the steady error with the Wiener limit of the model") {
   const runtime::SeaModel shape = runtime::jonswap_shape(3.3);
   runtime::SeaModel m = shape;

@@ -105,6 +105,8 @@ TEST_CASE("transients scenario: pole-zero and the higher order in spec within mi
   o.higher_order = true;
   o.sigma2_m2_s3 = s.imu.sigma2_m2_s3;
   const auto corrected = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+  o.power_on_estimate = false;
+  const auto correction_alone = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
   o.transient_correction = false;
   const auto uncorrected = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
   REQUIRE(corrected.size() == 2);
@@ -120,7 +122,12 @@ TEST_CASE("transients scenario: pole-zero and the higher order in spec within mi
     WARN(corrected[i].name() << ": first 300 s " << first << " m (uncorrected " << first_before << "), +0.1 step peak " << step
                              << " m (" << step_before << "), the minute after " << after_step << " m, settled " << settled
                              << " m (" << settled_before << ")");
-    CHECK(first < 0.25);
+    // Issue 16's power-on goal: the higher order under 0.15 m, pole-zero under 0.25 m; with the
+    // power-on estimate 0.113 and 0.124 m, the correction alone 0.189 and 0.195 m (measured).
+    const double first_alone = rms(correction_alone[i].heave_m, truth, 0, 300, rate);
+    WARN(corrected[i].name() << ": first 300 s with the correction alone " << first_alone << " m");
+    CHECK(first < (corrected[i].higher_order ? 0.15 : 0.25));
+    CHECK(first < 0.8 * first_alone);
     CHECK(first < 0.3 * first_before);
     CHECK(step < 0.5);
     CHECK(step < 0.05 * step_before);

@@ -2,7 +2,9 @@
  * link line (-Wl,--defsym): the part's sizes, so an image that does not fit fails to link.
  * Code and constants from 0x0 (SSRAM1 on MPS2, the part's flash), data from 0x20000000. */
 ENTRY(Reset_Handler)
-STACK_BYTES = DEFINED(STACK_BYTES) ? STACK_BYTES : 16384;
+/* 24 kB: heavekit_init's power-on model (power_on_estimate.h) takes 18 kB of it once; the
+ * sample path 3.5 kB. embedded.sh fails an image whose high-water mark reaches the end. */
+STACK_BYTES = DEFINED(STACK_BYTES) ? STACK_BYTES : 24576;
 MEMORY {
   FLASH (rx) : ORIGIN = 0x00000000, LENGTH = FLASH_BYTES
   RAM (rwx)  : ORIGIN = 0x20000000, LENGTH = RAM_BYTES

@@ -130,6 +130,7 @@ FilterRun run_one(const runtime::DesignTableView& table, const std::vector<doubl
   shorter_window_proportions(ao, N);
   ao.settling_cycles = o.settling_cycles;
   ao.transients.enabled = ao.bias_steps.enabled = o.transient_correction;
+  ao.power_on_estimate = o.power_on_estimate;
   auto filter = std::make_unique<runtime::AdaptiveHeaveFilter<double, N>>(table, ao);
   FilterRun r;
   r.family = family;

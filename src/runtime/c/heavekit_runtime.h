@@ -48,14 +48,15 @@ typedef float heavekit_real;
 
 /* An upper bound of the C++ objects' size in bytes, R the bytes of a real (static_assert-ed
  * by the implementation; a test holds it within 15 % of the size on the host): the filter
- * and its estimator, 6.5 N reals and some state; the delayed output's ring, kernels and
- * design buffers, about 4000 reals, 6 kB of indices and (R + 1) bytes per lag sample. */
+ * and its estimator, 6.5 N reals and some state; its power-on estimate, 10.3 kB in double
+ * whatever R; the delayed output's ring, kernels and design buffers, about 4000 reals, 6 kB
+ * of indices and (R + 1) bytes per lag sample. */
 #define HEAVEKIT_FILTER_BYTES                                                                  \
   (HEAVEKIT_C_REAL_BYTES * (7 * HEAVEKIT_C_FFT_SIZE + 1024) +                                 \
    (HEAVEKIT_C_DELAY_SAMPLES                                                                  \
         ? (HEAVEKIT_C_REAL_BYTES + 1) * HEAVEKIT_C_DELAY_SAMPLES + 4000 * HEAVEKIT_C_REAL_BYTES + 6400 \
         : 0) +                                                                                 \
-   512)
+   10304 + 512)
 
 typedef struct heavekit_filter {
   union {
@@ -93,6 +94,11 @@ typedef struct heavekit_options {
    * this many of its stages a sample (SeaStateOptions::update_stages_per_sample; 13 stages
    * at N = 2048). 1 (the default): no sample holds more than one FFT pass; 0: all at once. */
   unsigned estimator_stages_per_sample;
+  /* 1 (the default): the output from power-on blends from a Kalman estimate on the default
+   * sea's model (power_on_estimate.h; 0.11 m over the first 300 s of the transients record
+   * against 0.19 m without); it costs 0.33 M instructions a sample in software double on an
+   * M4F for up to 120 s. 0: the transient correction alone. */
+  int power_on_estimate;
 } heavekit_options;
 
 typedef struct heavekit_output {

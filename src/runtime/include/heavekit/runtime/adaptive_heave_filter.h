@@ -21,6 +21,7 @@
 #include "heavekit/runtime/discrete_filter.h"
 #include "heavekit/runtime/sample_screen.h"
 #include "heavekit/runtime/sea_state_estimator.h"
+#include "heavekit/runtime/power_on_estimate.h"
 #include "heavekit/runtime/transient_correction.h"
 
 namespace heavekit::runtime {
@@ -96,6 +97,15 @@ struct AdaptiveOptions {
   TransientOptions<T> transients;
   BiasStepOptions<T> bias_steps;
   T bias_step_firm_s = T(20);     // heave_bias_step stays at least this long after a detection
+  // The output from power-on blends from a Kalman estimate on the default sea's model
+  // (power_on_estimate.h) to the family's own, by their variances: the family's is its
+  // correction's (correction_sd_m); the estimate's is its own plus (power_on_floor_fraction
+  // · Ap)² for what a model of the default sea misses of the real one (its own 1σ read
+  // 0.02 m where its error was 0.08 m on the transients record, measured). Off with the
+  // transient correction.
+  bool power_on_estimate = true;
+  T power_on_floor_fraction = T(0.03);
+  T power_on_max_s = T(120);
 };
 
 template <class T>
@@ -113,11 +123,19 @@ class AdaptiveHeaveFilter {
         o_(with_sea_rate_and_noise(options)),
         screen_({o_.saturation_m_s2, o_.stuck_limit_samples, o_.spike_limit_m_s2}, o_.sigma2, o_.sample_rate_hz),
         estimator_(o_.sea) {
+    PowerOnOptions p;
+    p.enabled = o_.power_on_estimate && o_.transients.enabled;
+    p.sample_rate_hz = double(o_.sample_rate_hz), p.sigma2 = double(o_.sigma2);
+    p.omega_p_rad_s = double(o_.sea.default_omega_p_rad_s), p.amplitude_m = double(o_.sea.default_amplitude_m);
+    p.bias_prior_m_s2 = double(o_.transients.bias_prior_m_s2);
+    p.max_s = double(o_.power_on_max_s);
+    power_on_.configure(p);  // a design of the default sea (a Riccati solve): once, here
     reset();
   }
 
   // In place: no temporary estimator (tens of kB) on the caller's stack.
   void reset() noexcept {
+    power_on_.stop();
     estimator_.reset();
     filter_.reset();
     screen_.reset();
@@ -140,6 +158,7 @@ class AdaptiveHeaveFilter {
 
   AdaptiveOutput<T> step(T a_z) noexcept {
     T u = a_z - o_.gravity_m_s2;
+    const T u_measured = u;
     unsigned status = 0;
     if (samples_since_start_ == 0) start_power_on();
     const SampleVerdict verdict = screen_.check(a_z, u);
@@ -200,6 +219,7 @@ class AdaptiveHeaveFilter {
       }
       if (!(shadow_left_ > T(0))) take_over();
     }
+    if (power_on_.running()) blend_power_on(out, u_measured, verdict == SampleVerdict::ok);
     if (!std::isfinite(out.heave_m) || !std::isfinite(out.heave_rate_m_s)) {  // last-resort guard
       filter_.reset();
       shadow_left_ = T(0);
@@ -269,7 +289,26 @@ class AdaptiveHeaveFilter {
 
   // Power-on: heave, heave rate, the past's next moment and the turn-on bias all unknown;
   // priors a few times the sea's defaults (the fit, not the prior, decides within a minute).
+  // out ← out + w (estimate − out), w = trust · v_f / (v_f + v_k): v_f the family's
+  // correction's variance, v_k the estimate's (its own and the model's floor). It stops once
+  // w has stayed below 2 % for 5 s, or after power_on_max_s: in software double on an M4F
+  // it is 0.3 M instructions a sample while it runs.
+  void blend_power_on(HeaveOutput<T>& out, T u, bool good) noexcept {
+    const PowerOnEstimate::Estimate e = power_on_.step(double(u), good);
+    const double sd = double(corrector_.active() ? corrector_.correction_sd_m() : T(0));
+    const double floor = double(o_.power_on_floor_fraction) * double(designed_amplitude_);
+    const double vf = sd * sd, vk = e.heave_var_m2 + floor * floor;
+    const double w = vf > 0.0 ? e.trust * vf / (vf + vk) : 0.0;
+    if (!(w >= 0.0) || !std::isfinite(e.heave_m)) return power_on_.stop();
+    out.heave_m += T(w * (e.heave_m - double(out.heave_m)));
+    out.heave_rate_m_s += T(w * (e.heave_rate_m_s - double(out.heave_rate_m_s)));
+    power_on_small_ = w < 0.02 ? power_on_small_ + 1 : 0;
+    if (double(power_on_small_) > 5.0 * double(o_.sample_rate_hz)) power_on_.stop();
+  }
+
   void start_power_on() noexcept {
+    power_on_.start();
+    power_on_small_ = 0;
     const T a = o_.transients.power_on_prior_amplitudes * o_.sea.default_amplitude_m, w = o_.sea.default_omega_p_rad_s;
     const T mean[TransientCorrector<T>::K] = {T(0), T(0), T(0), T(0)};
     const T sd[TransientCorrector<T>::K] = {o_.transients.bias_prior_m_s2, a * w, a, a / w};
@@ -433,6 +472,8 @@ class AdaptiveHeaveFilter {
   std::size_t rejected_ = 0, consecutive_ = 0, samples_since_start_ = 0;
   bool refused_ = false;
   TransientCorrector<T> corrector_;
+  PowerOnEstimate power_on_;
+  std::size_t power_on_small_ = 0;
   BiasStepDetector<T> detector_;
   std::size_t bias_steps_detected_ = 0;
   T bias_step_left_ = T(0), last_bias_step_m_s2_ = T(0), last_bias_step_sample_ = T(0);  // samples

@@ -33,6 +33,7 @@
 #include "heavekit/runtime/sea_model_fit.h"
 #include "heavekit/runtime/spectrum_nodes.h"
 #include "heavekit/runtime/steady_kalman.h"
+#include "heavekit/runtime/time_varying_kalman.h"
 
 namespace heavekit::runtime {
 
@@ -124,7 +125,7 @@ class HeaveObserver {
     design_options_.sample_rate_hz = double(o_.sample_rate_hz);
     design_options_.sigma2 = double(o_.sigma2);
     design_options_.bias_walk_m2_s5 = std::fmax(double(o_.bias_walk_m2_s5), double(o_.bias_walk_floor_m2_s5));
-    shape_ = jonswap_shape(double(o_.jonswap_gamma));
+    shape_ = jonswap_shape_for(double(o_.jonswap_gamma));
     SeaModel m = shape_at(shape_, double(o_.default_omega_p_rad_s), 1.0);
     ObserverDesign d = design_observer(m, design_options_);
     if (d.valid && d.heave_rms_m > 0.0) {  // scaled to the default amplitude: Ap = √2 · RMS
@@ -348,28 +349,8 @@ class HeaveObserver {
   // In double: x and P, the gain from P. P stays exactly symmetric: its propagation and its
   // update are computed on the upper triangle and mirrored.
   double advance_time_varying(double u, bool good) noexcept {
-    double next[n], innovation = 0.0;
-    for (std::size_t r = 0; r + 1 < n; r += 2) {  // Φ's pattern, a section's two rows at once (steady_kalman.h)
-      double a = 0.0, b = 0.0;
-      for (std::size_t j = 0; j < r + 2; ++j) a += design_.Phi(r, j) * x_[j], b += design_.Phi(r + 1, j) * x_[j];
-      next[r] = a, next[r + 1] = b;
-    }
-    next[n - 1] = design_.Phi(n - 1, n - 1) * x_[n - 1];
-    propagate_covariance();
-    if (good) {
-      double ph[n], hph = design_.R;
-      innovation = u;
-      for (std::size_t i = 0; i < n; ++i) {
-        ph[i] = 0.0;
-        for (std::size_t j = 0; j < n; ++j) ph[i] += P_(i, j) * h_d_[j];
-        innovation -= h_d_[i] * next[i];
-        hph += h_d_[i] * ph[i];
-      }
-      for (std::size_t i = 0; i < n; ++i) next[i] += ph[i] / hph * innovation;
-      for (std::size_t i = 0; i < n; ++i)  // P − PHᵀHP/S: exact for the optimal gain
-        for (std::size_t j = i; j < n; ++j) P_(i, j) = P_(j, i) = P_(i, j) - ph[i] * ph[j] / hph;
-    }
-    for (std::size_t i = 0; i < n; ++i) x_[i] = next[i], xt_[i] = T(next[i]);
+    const double innovation = TimeVaryingKalman::step(design_, h_d_, x_, P_, workspace_, u, good);
+    for (std::size_t i = 0; i < n; ++i) xt_[i] = T(x_[i]);
     ++time_varying_samples_;
     // Steady again once P is: every sea state's variance within 20 % of the steady one (the
     // heave's alone comes down in seconds while directions it does not see stay wrong and
@@ -417,33 +398,6 @@ class HeaveObserver {
     if (!d.valid) return;
     ++sea_growths_;
     switch_to(m, d);
-  }
-
-  // P ← Φ P Φᵀ + Qd on Φ's lower block-triangular pattern (row i reaches column (i | 1),
-  // the bias row only itself), the upper triangle computed and mirrored: about a third of the
-  // dense products (2.2 µs a sample before, on the host).
-  void propagate_covariance() noexcept {
-    double (&M)[n][n] = workspace_;  // Φ P, a section's two rows at once
-    for (std::size_t r = 0; r + 1 < n; r += 2)
-      for (std::size_t k = 0; k < n; ++k) {
-        double a = 0.0, b = 0.0;
-        for (std::size_t j = 0; j < r + 2; ++j) a += design_.Phi(r, j) * P_(j, k), b += design_.Phi(r + 1, j) * P_(j, k);
-        M[r][k] = a, M[r + 1][k] = b;
-      }
-    for (std::size_t k = 0; k < n; ++k) M[n - 1][k] = design_.Phi(n - 1, n - 1) * P_(n - 1, k);
-    for (std::size_t r = 0; r < n; r += 2)  // rows r and r + 1 of M Φᵀ + Qd together, k ≥ the row
-      for (std::size_t k = r; k < n; ++k) {
-        const std::size_t last = k + 1 < n ? (k | 1u) + 1 : n;
-        const std::size_t first = k + 1 < n ? 0 : n - 1;
-        const bool both = r + 1 < n && k > r;
-        double a = design_.Qd(r, k), b = both ? design_.Qd(r + 1, k) : 0.0;
-        for (std::size_t j = first; j < last; ++j) {
-          a += M[r][j] * design_.Phi(k, j);
-          if (both) b += M[r + 1][j] * design_.Phi(k, j);
-        }
-        P_(r, k) = P_(k, r) = a;
-        if (both) P_(r + 1, k) = P_(k, r + 1) = b;
-      }
   }
 
   void take_snapshot() noexcept {
@@ -644,7 +598,7 @@ class HeaveObserver {
   bool time_varying_ = true, recovering_ = false, switching_ = false;  // switching_: the time-varying gain is a switch's
   std::size_t time_varying_samples_ = 0;
   double designed_amplitude_m_ = 1.0, heave_var_ = 0.0;
-  double workspace_[n][n] = {};  // propagate_covariance's Φ P
+  double workspace_[n][n] = {};  // the time-varying step's Φ P
   InnovationStepTest<T> step_test_;
   double innovation_var_ = 1.0, fast_var_ = 0.0;  // watch_innovations
   std::size_t fast_samples_ = 0, sea_growths_ = 0;

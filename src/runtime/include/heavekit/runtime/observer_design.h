@@ -53,6 +53,21 @@ struct ObserverDesignOptions {
 
 namespace observer_detail {
 
+// m = x y, or m = x yᵀ with transpose_y: operator*'s loops and sums, into storage the
+// caller holds (a few matrices in place of an expression's temporaries: the discretization's
+// stack on a controller, 47 kB with temporaries on an M7, measured).
+template <bool transpose_y = false, std::size_t R, std::size_t K, std::size_t C, std::size_t YR, std::size_t YC>
+void multiply_into(Matrix<R, C>& m, const Matrix<R, K>& x, const Matrix<YR, YC>& y) noexcept {
+  static_assert(transpose_y ? (YR == C && YC == K) : (YR == K && YC == C), "multiply_into: shapes");
+  m = Matrix<R, C>::zero();
+  for (std::size_t i = 0; i < R; ++i)
+    for (std::size_t k = 0; k < K; ++k) {
+      const double v = x.a[i][k];
+      if (v == 0.0) continue;
+      for (std::size_t j = 0; j < C; ++j) m.a[i][j] += v * (transpose_y ? y.a[j][k] : y.a[k][j]);
+    }
+}
+
 template <std::size_t N>
 void exponential_and_noise(const Matrix<N, N>& A, const Matrix<N, N>& Q, double T, Matrix<N, N>& Phi, Matrix<N, N>& Qd) noexcept {
   double norm = 0.0;
@@ -66,19 +81,29 @@ void exponential_and_noise(const Matrix<N, N>& A, const Matrix<N, N>& Q, double 
   const double h = T / std::ldexp(1.0, squarings);
   // Φ_h = Σ (Ah)^k/k!;  Qd_h = Σ_{k≥1} h^k/k! L^{k−1}(Q), L(X) = AX + XAᵀ (Qd' = AQd + QdAᵀ + Q).
   Phi = Matrix<N, N>::identity();
-  Matrix<N, N> term = Matrix<N, N>::identity(), L = Q;
+  Matrix<N, N> term = Matrix<N, N>::identity(), L = Q, product, other;
   Qd = Matrix<N, N>::zero();
   double factor = 1.0;
   for (int k = 1; k <= 12; ++k) {
-    term = (h / double(k)) * (A * term);
-    Phi = Phi + term;
-    factor *= h / double(k);
-    Qd = Qd + factor * L;
-    L = A * L + transpose(A * L);
+    multiply_into(product, A, term);
+    const double step = h / double(k);
+    factor *= step;
+    for (std::size_t i = 0; i < N; ++i)
+      for (std::size_t j = 0; j < N; ++j) {
+        term.a[i][j] = step * product.a[i][j];
+        Phi.a[i][j] += term.a[i][j];
+        Qd.a[i][j] += factor * L.a[i][j];
+      }
+    multiply_into(product, A, L);
+    for (std::size_t i = 0; i < N; ++i)
+      for (std::size_t j = 0; j < N; ++j) L.a[i][j] = product.a[i][j] + product.a[j][i];
   }
   for (int i = 0; i < squarings; ++i) {
-    Qd = Qd + Phi * Qd * transpose(Phi);
-    Phi = Phi * Phi;
+    multiply_into(product, Phi, Qd);
+    multiply_into<true>(other, product, Phi);
+    Qd = Qd + other;
+    multiply_into(product, Phi, Phi);
+    Phi = product;
   }
   symmetrize(Qd);
 }
@@ -128,11 +153,12 @@ inline bool whiten(ObserverDesign& d) noexcept {
   return all_finite(d.Phi) && all_finite(d.K);
 }
 
-// noexcept; `valid` false when the model or the Riccati iteration gave nothing finite.
-inline ObserverDesign design_observer(const SeaModel& m, const ObserverDesignOptions& o) noexcept {
+// The model's sampled state space into d, in the cascade's coordinates (not whitened): A,
+// Φ, Qd, H, Cp, Cv, R, the sea's stationary covariance and heave_rms_m; no Riccati solve, no
+// gain. Enough for a time-varying filter in double (power_on_estimate.h).
+inline void discretize_sea_model(const SeaModel& m, const ObserverDesignOptions& o, ObserverDesign& d) noexcept {
   using D = ObserverDesign;
-  constexpr std::size_t n = D::states, ns = D::sea_states;
-  D d;
+  constexpr std::size_t ns = D::sea_states;
   d.A = D::Square::zero();
   // Section 0, the low-pass: ξ = (ωL q, q̇), q̈ + √2 ωL q̇ + ωL² q = K w, output ωL² q = ωL ξ₁.
   const double wl = m.omega_lowpass;
@@ -166,22 +192,38 @@ inline ObserverDesign design_observer(const SeaModel& m, const ObserverDesignOpt
   d.R = o.sigma2 * o.sample_rate_hz;
 
   // The sea's stationary covariance: Σ = Σ_k Φ^k Qd Φ^kᵀ by doubling (Smith).
-  Matrix<ns, ns> S, F;
+  Matrix<ns, ns>& S = d.sea_covariance;
+  Matrix<ns, ns> F, FS, next;
   for (std::size_t i = 0; i < ns; ++i)
     for (std::size_t j = 0; j < ns; ++j) S(i, j) = d.Qd(i, j), F(i, j) = d.Phi(i, j);
   for (int it = 0; it < 64; ++it) {
-    const Matrix<ns, ns> next = S + F * S * transpose(F);
-    F = F * F;
-    const double change = max_abs(next + (-1.0) * S), size = max_abs(next);
+    observer_detail::multiply_into(FS, F, S);
+    observer_detail::multiply_into<true>(next, FS, F);
+    double change = 0.0, size = 0.0;
+    for (std::size_t i = 0; i < ns; ++i)
+      for (std::size_t j = 0; j < ns; ++j) {
+        next.a[i][j] = S.a[i][j] + next.a[i][j];
+        change = std::fmax(change, std::fabs(next.a[i][j] + (-1.0) * S.a[i][j]));
+        size = std::fmax(size, std::fabs(next.a[i][j]));
+      }
+    observer_detail::multiply_into(FS, F, F);
+    F = FS;
     S = next;
     if (!(change > 1e-13 * size)) break;
   }
   symmetrize(S);
-  d.sea_covariance = S;
   d.heave_rms_m = 0.0;
   for (std::size_t i = 0; i < ns; ++i)
     for (std::size_t j = 0; j < ns; ++j) d.heave_rms_m += d.Cp(0, i) * S(i, j) * d.Cp(0, j);
   d.heave_rms_m = std::sqrt(std::fmax(d.heave_rms_m, 0.0));
+}
+
+// noexcept; `valid` false when the model or the Riccati iteration gave nothing finite.
+inline ObserverDesign design_observer(const SeaModel& m, const ObserverDesignOptions& o) noexcept {
+  using D = ObserverDesign;
+  constexpr std::size_t n = D::states;
+  D d;
+  discretize_sea_model(m, o, d);
 
   // SDA on the dual (control) form with A₀ = Φᵀ, G₀ = Hᵀ R⁻¹ H, H₀ = Qd:
   //   W = I + G H;  A ← A W⁻¹ A;  G ← G + A W⁻¹ G Aᵀ;  H ← H + Aᵀ H W⁻¹ A;  H → P.

@@ -101,5 +101,23 @@ inline SeaModel jonswap_shape(double gamma) noexcept {
   return best.model;
 }
 
+// jonswap_shape(3.3), the default γ, as this host's build computes it, in hexadecimal (exact):
+// a controller then spends neither the three fits at start-up (about 10⁸ instructions in
+// software double) nor their 10 kB of stack, and every platform starts from the same shape.
+// tests/observer_test.cpp fails when it differs from jonswap_shape(3.3) by a bit.
+inline SeaModel jonswap_shape_default() noexcept {
+  SeaModel m;
+  m.log_gain = 0x1.950fa944bbdcap+1;
+  m.log_omega[0] = -0x1.57ff5963cea68p-2, m.log_zeta[0] = -0x1.9dcc840895e3fp+1;
+  m.log_omega[1] = -0x1.576db01ddbe3ap-5, m.log_zeta[1] = -0x1.6d4e6fdb12889p+1;
+  m.log_omega[2] = 0x1.0b6533747d4f2p-2, m.log_zeta[2] = -0x1.87ace3d8ba6d5p+0;
+  m.log_omega[3] = 0x1.ab50bc73cbacap-1, m.log_zeta[3] = -0x1.7a75f3a2060c5p-1;
+  m.log_omega[4] = 0x1.dcade41495057p+0, m.log_zeta[4] = -0x1.5f4fbca59abf5p-1;
+  m.log_omega_zero = -0x1.b88dd196c0b2ap-1, m.log_zeta_zero = -0x1.9c041f7ed8d33p+0;
+  m.omega_lowpass = 0x1.8p+3;
+  return m;
+}
+inline SeaModel jonswap_shape_for(double gamma) noexcept { return gamma == 3.3 ? jonswap_shape_default() : jonswap_shape(gamma); }
+
 
 }  // namespace heavekit::runtime
