@@ -29,7 +29,9 @@ struct PowerOnOptions {
   // The model's check: the innovations' mean square over consistency_s, as a multiple of
   // their predicted variance. At consistent_ratio the estimate's weight starts to fall; at
   // twice that it is 0: a sea far from the default (a 20-s swell under a model at 10 s) is
-  // left to the family.
+  // left to the family. So below 1/consistent_ratio, to 0 at half that: a sea far smaller
+  // than the default (a calm start) would have the model's heave follow the sensor's noise
+  // (3–4 cm for the first 8 s of the trimmed flume record, against 1 cm offline, measured).
   double consistency_s = 3.0, consistent_ratio = 2.0;
 };
 
@@ -90,7 +92,8 @@ class PowerOnEstimate {
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = 0; j < n; ++j) v += cp_[i] * P_(i, j) * cp_[j];
     e.heave_var_m2 = std::fmax(v, 0.0) * std::fmax(1.0, ratio_);  // a model the innovations disown counts for less
-    e.trust = std::fmin(1.0, std::fmax(0.0, 2.0 - ratio_ / o_.consistent_ratio));
+    const double too_big = 2.0 - ratio_ / o_.consistent_ratio, too_small = 2.0 * ratio_ * o_.consistent_ratio - 1.0;
+    e.trust = std::fmin(1.0, std::fmax(0.0, std::fmin(too_big, too_small)));
     if (++samples_ > std::size_t(o_.max_s * o_.sample_rate_hz) || !std::isfinite(e.heave_m) || !std::isfinite(e.heave_rate_m_s)) {
       running_ = false;
       e.trust = 0.0;
