@@ -11,7 +11,9 @@
 // instead of integrating a held or zero acceleration; each is counted, and
 // more than gap_limit_samples in a row raise `heave_gap` until good samples return. A new
 // sea-state estimate re-designs the filter through the tables; a design that yields invalid
-// coefficients is refused and the previous one kept. No heap, no exceptions.
+// coefficients is refused and the previous one kept. From power-on the output blends from a
+// Kalman estimate on the default sea's model to the filter's own (power_on_estimate.h), while
+// the transient correction learns what the filter missed. No heap, no exceptions.
 #include "heavekit/runtime/numbers.h"
 #include <cmath>
 #include <cstddef>
@@ -19,9 +21,9 @@
 #include "heavekit/runtime/bias_step_detector.h"
 #include "heavekit/runtime/design_table.h"
 #include "heavekit/runtime/discrete_filter.h"
+#include "heavekit/runtime/power_on_estimate.h"
 #include "heavekit/runtime/sample_screen.h"
 #include "heavekit/runtime/sea_state_estimator.h"
-#include "heavekit/runtime/power_on_estimate.h"
 #include "heavekit/runtime/transient_correction.h"
 
 namespace heavekit::runtime {
@@ -129,7 +131,7 @@ class AdaptiveHeaveFilter {
     p.omega_p_rad_s = double(o_.sea.default_omega_p_rad_s), p.amplitude_m = double(o_.sea.default_amplitude_m);
     p.bias_prior_m_s2 = double(o_.transients.bias_prior_m_s2);
     p.max_s = double(o_.power_on_max_s);
-    power_on_.configure(p);  // a design of the default sea (a Riccati solve): once, here
+    power_on_.configure(p);  // the default sea's model sampled (18 kB of stack on a controller): once, here
     reset();
   }
 

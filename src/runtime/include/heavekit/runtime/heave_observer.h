@@ -21,7 +21,8 @@
 // A new model takes over bumplessly: the new state is the conditional mean, under the new
 // sea's stationary covariance, given the old estimate of heave, heave rate and acceleration.
 // A sea that outgrows its model (innovations far above their predicted variance) scales the
-// model up at once (watch_innovations). No heap, no exceptions; fixed storage.
+// model up at once (watch_innovations). A re-design (its fits and Riccati solve) may run in
+// the background (background_design, observer_redesign.h). No heap, no exceptions; fixed storage.
 #include <cmath>
 #include <cstddef>
 
