@@ -193,3 +193,105 @@ TEST_CASE("an update spread over samples publishes the same estimates, a few sam
   for (std::size_t i = 0; i < ta.size(); ++i) late += tb[i] - ta[i] == 12;
   CHECK(late == ta.size());
 }
+
+namespace {
+// A sea that turns from JONSWAP (hs1, tp1) into (hs2, tp2) over [start, start + duration],
+// with power-complementary weights cos θ, sin θ as sim::SeaStateChange does (over minutes
+// the weights' own derivatives are negligible in the acceleration).
+std::vector<double> changing_sea(double hs1, double tp1, double hs2, double tp2, double start_s, double duration_s,
+                                 double length_s, double rate_hz, std::uint64_t seed) {
+  const double w1 = 2 * M_PI / tp1, w2 = 2 * M_PI / tp2;
+  const auto a = sea::synthesize([&](double w) { return sea::jonswap(w, hs1, w1); }, 0.5 * w1, 4 * w1, length_s, rate_hz, seed);
+  const auto b = sea::synthesize([&](double w) { return sea::jonswap(w, hs2, w2); }, 0.5 * w2, 4 * w2, length_s, rate_hz, seed + 1);
+  std::vector<double> out(a.acceleration_m_s2.size());
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const double x = std::clamp((double(k) / rate_hz - start_s) / duration_s, 0.0, 1.0);
+    const double theta = 0.5 * M_PI * x * x * (3 - 2 * x);
+    out[k] = std::cos(theta) * a.acceleration_m_s2[k] + std::sin(theta) * b.acceleration_m_s2[k];
+  }
+  return out;
+}
+}  // namespace
+
+// sea-state-change's sea (Hs 2 m, Tp 8 s turning into Hs 6 m, Tp 11 s over 300 s from
+// 1800 s): the full window lags a change by half its length, the newest half window does not.
+TEST_CASE("a sea that changes within minutes is followed from the newest half window, and found before the full window's test") {
+  const double rate = 20.0, wp_after = 2 * M_PI / 11.0;
+  const std::vector<double> a = changing_sea(2.0, 8.0, 6.0, 11.0, 1800.0, 300.0, 3600.0, rate, 21);
+  runtime::SeaStateOptions<double> following, full_only;
+  following.sample_rate_hz = full_only.sample_rate_hz = rate;
+  full_only.recent_fraction = 0.0;
+  runtime::SeaStateEstimator<double> f(following), g(full_only);
+  double declared_s = -1.0, f_error = 0.0, g_error = 0.0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    f.add(a[k]), g.add(a[k]);
+    if (declared_s < 0.0 && f.changes_followed() > 0) declared_s = double(k) / rate;
+    // From the change's end over the next 400 s, when the full window still holds the old sea.
+    if (k % 20 == 0 && k >= std::size_t(2100 * rate) && k < std::size_t(2500 * rate)) {
+      f_error += std::abs(std::log(f.omega_p_rad_s() / wp_after)), g_error += std::abs(std::log(g.omega_p_rad_s() / wp_after));
+      ++n;
+    }
+  }
+  f_error /= double(n), g_error /= double(n);
+  WARN("change declared at " << declared_s << " s; mean |ωp error| over 2100-2500 s " << 100 * f_error << " % following, "
+                             << 100 * g_error << " % with the full window's test alone");
+  CHECK(f.changes_followed() == 1);
+  CHECK(declared_s > 1800.0);
+  CHECK(declared_s < 2150.0);
+  CHECK(f_error < 0.6 * g_error);
+  CHECK(!f.following_change());  // over: a full window of the new sea only, by the record's end
+  CHECK(std::abs(f.omega_p_rad_s() / wp_after - 1) < 0.06);
+  CHECK(g.changes_followed() == 0);
+}
+
+// The test's yardstick is learnt, so it must not fire on what a steady sea's wave groups do
+// to a 256-s window: 2 hours each of a 5, 11 and 20 s sea, three seeds (other seeds than the
+// 60 hours the thresholds were set from; a 20 s seed there reached 4.5 scales upward in
+// frequency, which a single threshold of 4.5 took for a change).
+#ifndef HEAVEKIT_SANITIZED
+TEST_CASE("steady seas never declare a change: 18 hours of 5, 11 and 20 s seas") {
+  std::size_t declared = 0, checks = 0;
+  for (double tp : {5.0, 11.0, 20.0})
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const double wp = 2 * M_PI / tp;
+      const auto r = sea::synthesize([&](double w) { return sea::jonswap(w, 4.0, wp); }, 0.5 * wp, 4 * wp, 7200.0, 20.0,
+                                     seed * 104729 + std::uint64_t(tp));
+      runtime::SeaStateOptions<float> o;
+      o.sample_rate_hz = 20.0f;
+      runtime::SeaStateEstimator<float> estimator(o);
+      for (double x : r.acceleration_m_s2) estimator.add(float(x));
+      INFO("Tp " << tp << " seed " << seed);
+      CHECK(estimator.changes_followed() == 0);
+      declared += estimator.changes_followed();
+      ++checks;
+    }
+  CHECK(checks == 9);
+  CHECK(declared == 0);
+}
+#endif
+
+// Spread over samples, the recent window's check runs in stages of its own after the full
+// update's: the same estimates, bit for bit, once both are done.
+TEST_CASE("a change followed in stages publishes what the update at once does") {
+  const double rate = 20.0;
+  const std::vector<double> a = changing_sea(2.0, 8.0, 6.0, 11.0, 1800.0, 300.0, 3000.0, rate, 21);
+  runtime::SeaStateOptions<float> at_once, spread;
+  at_once.sample_rate_hz = spread.sample_rate_hz = float(rate);
+  spread.update_stages_per_sample = 1;
+  runtime::SeaStateEstimator<float> x(at_once), y(spread);
+  std::size_t last = 0, compared = 0, differ = 0;
+  bool any = false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (x.add(float(a[k]))) last = k, any = true;
+    y.add(float(a[k]));
+    if (any && k == last + 40) {  // the full update's 13 stages and the check's 13 are done by then
+      ++compared;
+      differ += x.omega_p_rad_s() != y.omega_p_rad_s() || x.amplitude_m() != y.amplitude_m();
+    }
+  }
+  CHECK(x.changes_followed() == 1);
+  CHECK(y.changes_followed() == 1);
+  CHECK(compared > 30);
+  CHECK(differ == 0);
+}

@@ -137,4 +137,55 @@ TEST_CASE("transients scenario: pole-zero and the higher order in spec within mi
     CHECK(uncorrected[i].bias_steps_detected == 0);
   }
 }
+
+// Changing seas (issue 16, item 3). sea-state-change: the estimator finds the change in its
+// newest half window (SeaStateEstimator::following_change) about 100 s before the full
+// window's test, and follows it. A calm sea (Hs 0.3 m) growing to Hs 8 m within 60 s: every
+// estimate jumps; the higher order keeps a warm-up that moves it nearer the new sea instead
+// of abandoning each one (it stayed on its calm design for 380 s, at 0.82 m RMS over the
+// change and the 600 s after), and pole-zero warms a jumped design up in the shadow instead
+// of retuning (0.31 m RMS before). No bias step is declared in either.
+TEST_CASE("changing seas: followed from the newest half window; a calm sea growing to Hs 8 m in a minute costs decimetres, not metres") {
+  const codegen::LoadedDesignTables tables = codegen::load_design_tables(
+      std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
+  sim::RunOptions o;
+  o.families = {Family::pole_zero};
+  o.higher_order = true;
+  {
+    const sim::Scenario s = sim::scenario("sea-state-change");
+    const sim::Trial trial = sim::run_trial(s);
+    o.sigma2_m2_s3 = s.imu.sigma2_m2_s3;
+    const auto followed = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+    o.follow_sea_changes = false;
+    const auto full_only = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+    o.follow_sea_changes = true;
+    for (std::size_t i = 0; i < 2; ++i) {
+      const double now = rms(followed[i].heave_m, trial.truth.heave_m, 1800, 2700, s.sample_rate_hz);
+      const double before = rms(full_only[i].heave_m, trial.truth.heave_m, 1800, 2700, s.sample_rate_hz);
+      WARN("sea-state-change, " << followed[i].name() << ": " << now << " m RMS over 1800-2700 s (" << before
+                                << " m with the full window's test alone)");
+      CHECK(now < before);
+      if (followed[i].higher_order) CHECK(now < 0.9 * before);  // 0.121 against 0.153 m (measured)
+      CHECK(followed[i].bias_steps_detected == 0);
+    }
+  }
+  sim::Scenario s = sim::scenario("paper-table1");
+  s.sea.systems[0] = {0.3, 2 * M_PI / 8.0, 3.3};
+  s.changes = {sim::SeaStateChange{{}, 1200.0, 60.0}};
+  s.changes[0].to.systems[0] = {8.0, 2 * M_PI / 11.0, 3.3};
+  s.duration_s = 3000.0;
+  s.vessel = {};
+  s.imu.sigma2_m2_s3 = 1e-6;
+  REQUIRE(s.validate().empty());
+  const sim::Trial trial = sim::run_trial(s);
+  o.sigma2_m2_s3 = 1e-6;
+  const auto runs = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+  for (const auto& run : runs) {
+    const double over = rms(run.heave_m, trial.truth.heave_m, 1200, 1860, s.sample_rate_hz);
+    WARN("calm to Hs 8 m in 60 s, " << run.name() << ": " << over << " m RMS over 1200-1860 s, peak "
+                                    << peak(run.heave_m, trial.truth.heave_m, 1200, 1860, s.sample_rate_hz) << " m");
+    CHECK(over < (run.higher_order ? 0.5 : 0.28));  // 0.38 and 0.21 m (measured; 0.82 and 0.31 before)
+    CHECK(run.bias_steps_detected == 0);
+  }
+}
 #endif

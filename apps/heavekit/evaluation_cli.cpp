@@ -62,6 +62,8 @@ void EvaluationCli::add_to(CLI::App& app, const std::string& series_flag) {
       ->capture_default_str();
   app.add_flag("--no-transient-correction", no_transient_correction,
                "run the filters without the runtime's power-on and bias-step corrections (for comparison)");
+  app.add_flag("--no-change-following", no_change_following,
+               "the sea-state estimator without its test of the newest half window for a changed sea (for comparison)");
   app.add_option("--design-latency", design_latency_s,
                  "S: the observer's re-designs in the background, each taking over S seconds after it is asked for, "
                  "as on a controller whose worker takes that long (0-600 s; default: within the sample)")
@@ -113,6 +115,7 @@ sim::RunOptions EvaluationCli::run_options() const {
   o.estimator_window = estimator_window;
   o.settling_cycles = settling_cycles;
   o.transient_correction = !no_transient_correction;
+  o.follow_sea_changes = !no_change_following;
   o.design_latency_s = design_latency_s;
   if (!delays.empty())
     for (const std::string& item : split_comma_list(delays, "--delay")) {
@@ -293,6 +296,7 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
                    {"estimator_window_samples", options.estimator_window},
                    {"settling_cycles", options.settling_cycles},
                    {"transient_correction", options.transient_correction},
+                   {"follow_sea_changes", options.follow_sea_changes},
                    {"design_latency_s", options.design_latency_s >= 0.0 ? nlohmann::json(options.design_latency_s) : nlohmann::json()},
                    {"sample_rate_hz", rate},
                    {"samples", accelerometer.size()},

@@ -23,6 +23,7 @@ struct EvaluationCli {
   double settling_cycles = 16.0;
   bool json = false;
   bool no_transient_correction = false;
+  bool no_change_following = false;  // --no-change-following: the estimator's full windows only
   std::string delays;       // --delay: comma-separated seconds, empty: none
   bool offline = false;     // --offline: score and write the offline smoother too
   std::string series_path;  // time series CSV, empty: none

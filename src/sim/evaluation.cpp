@@ -131,6 +131,7 @@ FilterRun run_one(const runtime::DesignTableView& table, const std::vector<doubl
   ao.settling_cycles = o.settling_cycles;
   ao.transients.enabled = ao.bias_steps.enabled = o.transient_correction;
   ao.power_on_estimate = o.power_on_estimate;
+  if (!o.follow_sea_changes) ao.sea.recent_fraction = 0.0;
   auto filter = std::make_unique<runtime::AdaptiveHeaveFilter<double, N>>(table, ao);
   FilterRun r;
   r.family = family;
@@ -152,6 +153,7 @@ FilterRun run_observer(const std::vector<double>& a, double rate, const RunOptio
   shorter_window_proportions(ao, N);
   ao.bias_steps.enabled = o.transient_correction;
   ao.background_design = o.design_latency_s >= 0.0;
+  if (!o.follow_sea_changes) ao.sea.recent_fraction = 0.0;
   auto filter = std::make_unique<runtime::HeaveObserver<double, N>>(ao);
   FilterRun r;
   r.observer = true;

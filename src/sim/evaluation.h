@@ -25,6 +25,7 @@ struct RunOptions {
   double settling_cycles = 16.0;        // the filter counts as settling for this many 1/ωc
   bool transient_correction = true;     // the runtime's power-on and bias-step corrections (false: as before them)
   bool power_on_estimate = true;        // with them, the power-on estimate's blend (runtime/power_on_estimate.h)
+  bool follow_sea_changes = true;       // the sea-state estimator's recent-window test (SeaStateOptions::recent_fraction)
   std::vector<double> delays_s;         // delayed outputs to run beside each filter (runtime/delayed_heave.h), 1–600 s
   // The observer's re-designs: < 0 within the sample (the default); ≥ 0 in the background
   // (ObserverOptions::background_design), each taking over this long after step() asked for

@@ -54,7 +54,10 @@ enum HeaveStatus : unsigned {
 // (its transient decays unseen), then fades over to it: for designs whose states mean
 // different things (the higher order's neighbouring table points can be different local
 // optima; retuned on a broadband sea they leave metre-sized transients, measured).
-// automatic: shadow for the higher order, retune for the others.
+// automatic: shadow for the higher order; for the others retune, but shadow once the sea has
+// jumped (jumped() below) after settling: a retune maps the states for a sine at ωp only, and on
+// a broadband sea that has just moved its ωp by 20 % it left the pole-zero family 0.4-1 m for a
+// minute (a calm sea growing to Hs 8 m; a 20 s swell's first estimates; measured).
 enum class Redesign : unsigned char { automatic, retune, shadow };
 
 template <class T>
@@ -321,6 +324,7 @@ class AdaptiveHeaveFilter {
   // A detected step Δb, τ ago: undoing it is −Δb from now on plus the box of Δb over the
   // last τ, whose moments about now are Δb τ, Δb τ²/2, Δb τ³/6 (transient_correction.h).
   void start_bias_step(const BiasStepDetection<T>& d) noexcept {
+    estimator_.note_bias_step();
     ++bias_steps_detected_;
     last_bias_step_m_s2_ = d.size_m_s2;
     last_bias_step_sample_ = T(samples_since_start_) - d.samples_since_step;
@@ -356,10 +360,21 @@ class AdaptiveHeaveFilter {
       return true;
     // A start-up design warming up (the higher order's): its take-over, on the first full
     // spectrum, leaves 0.1 m for a minute on 16–20 s seas and on the bimodal one (measured).
-    return shadow_left_ > T(0) && estimator_settling_;
+    // Not a jumped design's warm-up in a family that otherwise retunes: the design in use
+    // serves meanwhile (held, pole-zero's bit cleared at 634 s on `transients`, not 205 s).
+    return shadow_left_ > T(0) && estimator_settling_ && shadow_always();
   }
 
   T firm_limit_m() const noexcept { return T(0.25) * std::fmax(T(0.05), T(0.05) * designed_amplitude_); }
+
+  bool shadow_always() const noexcept {
+    return o_.redesign == Redesign::shadow || (o_.redesign == Redesign::automatic && o_.family == FilterFamily::higher_order);
+  }
+
+  // How far a design's sea is from another, in the units of jumped(): log ωp, and log Ap at half weight.
+  static T sea_distance(T omega_p, T amplitude, T from_omega_p, T from_amplitude) noexcept {
+    return std::fabs(std::log(omega_p / from_omega_p)) + T(0.5) * std::fabs(std::log(amplitude / from_amplitude));
+  }
 
   bool jumped(T omega_p, T amplitude, T from_omega_p, T from_amplitude) const noexcept {
     return std::fabs(omega_p - from_omega_p) > o_.jump_fraction * from_omega_p ||
@@ -376,8 +391,11 @@ class AdaptiveHeaveFilter {
     const FilterCoefficients<T> c = make_coefficients(looked_up.design, T(1) / o_.sample_rate_hz, omega_p);
     refused_ = !c.valid || (looked_up.status & (spectral_unavailable | higher_order_unavailable | family_unavailable));
     if (!c.valid) return;
-    const bool shadow = o_.redesign == Redesign::shadow ||
-                        (o_.redesign == Redesign::automatic && o_.family == FilterFamily::higher_order);
+    // While a warm-up runs, every request waits for it or abandons it: a retune then would be
+    // lost at the take-over.
+    const bool warming = shadow_left_ > T(0);
+    const bool shadow = warming || shadow_always() ||
+                        (o_.redesign == Redesign::automatic && jumped(omega_p, amplitude, designed_omega_p_, designed_amplitude_));
     // Not while settling: the design in use is then a start-up guess (the sea's defaults or a
     // first estimate), and waiting minutes on it costs more than a transient that settling covers.
     // With the power-on correction the start-up estimate is good within minutes: the sea
@@ -385,13 +403,18 @@ class AdaptiveHeaveFilter {
     const bool corrected_start = o_.transients.enabled && !bias_step_correcting() && corrector_.elapsed_s() > T(30);
     const bool settled = samples_since_start_ > 0 && T(samples_since_start_) >= settling_samples_ &&
                          (!estimator_settling_ || corrected_start);
-    if (shadow && settled) {
+    if (shadow && (settled || warming)) {
       // One warm-up at a time, and none while a bias step's correction runs (it corrects the
       // filter in use; a power-on fit ends at a take-over instead): the latest request follows.
       // A sea that has jumped since the warm-up began (ωp by jump_fraction, Ap by twice
-      // that) abandons it, unless it is already fading over: the design warming up is wrong too.
+      // that) abandons it, unless it is already fading over or the design warming up is still
+      // nearer the new sea than the one in use. A sea that grows from calm to a storm moves
+      // every estimate by a jump: abandoning each warm-up for the next kept the higher order
+      // on its calm design for 380 s, at 1-1.7 m RMS (measured); finished, each moves it closer.
       const bool abandon = shadow_left_ > fade_samples_ && !bias_step_correcting() &&
-                           jumped(omega_p, amplitude, shadow_omega_p_, shadow_amplitude_);
+                           jumped(omega_p, amplitude, shadow_omega_p_, shadow_amplitude_) &&
+                           sea_distance(omega_p, amplitude, shadow_omega_p_, shadow_amplitude_) >=
+                               sea_distance(omega_p, amplitude, designed_omega_p_, designed_amplitude_);
       if ((shadow_left_ > T(0) && !abandon) || bias_step_correcting()) {
         pending_ = true;
         pending_omega_p_ = omega_p, pending_amplitude_ = amplitude;

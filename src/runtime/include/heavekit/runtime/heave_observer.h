@@ -412,6 +412,7 @@ class HeaveObserver {
   // there, the samples since run again with the steady gain; then the time-varying gain
   // with the step's own variance on the bias, to refine it.
   void bias_step(const BiasStepDetection<T>& d) noexcept {
+    estimator_.note_bias_step();
     ++bias_steps_detected_;
     step_test_.restart();  // its innovations carry the step
     last_bias_step_m_s2_ = d.size_m_s2;

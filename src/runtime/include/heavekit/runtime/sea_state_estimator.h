@@ -12,8 +12,12 @@
 //   Ap: √(2 m0) with m0 the heave-spectrum moment over [band_low, band_high]·ωp (eq. 13 in
 //       the frequency domain), or eq. (14) as printed, √(2/N Σ a_j²/ωp⁴), if chosen;
 //   calm sea (Ap below calm_amplitude_m): hold the last good state (or the defaults);
-//   both estimates are low-passed with estimate_time_constant_s, as the paper does.
+//   both estimates are low-passed with estimate_time_constant_s, as the paper does;
+//   before the first full window, provisional estimates from the window so far; after each
+//   full one, the newest half window is tested for a changed sea, which is then followed
+//   from the newest samples (recent_fraction).
 #include "heavekit/runtime/numbers.h"
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
@@ -55,9 +59,25 @@ struct SeaStateOptions {
   T peak_smoothing = T(0.06);  // relative half-width of the spectral smoothing window
   T calm_amplitude_m = T(0.05);
   int settling_spectra = 6;
-  // A changed sea (sea_changed below) averages its new spectra with weight change_alpha,
-  // and its estimates are published unsmoothed.
+  // A changed sea (compare() below, on each full window) averages its new spectra with
+  // weight change_alpha, and its estimates are published unsmoothed.
   T change_ratio = T(1.6), change_frequency_shift = T(0.15), change_alpha = T(0.5);
+  // A sea that changes within minutes: a full window lags it by half its length (256 s at
+  // N = 2048). So each full update also takes the periodogram of the newest recent_fraction
+  // of the window (256 s). Its heave m0 and mean frequency against the average's vary with
+  // the wave groups, by a log-RMS of 0.2-0.5 in m0 (more for a long swell: fewer waves in
+  // the window), so the test learns that scale itself, over recent_learn_checks checks at
+  // least, and declares a change beyond recent_sigmas of it (floored by recent_floor_m0 and
+  // recent_floor_frequency). The estimator then follows the newest samples: every update is
+  // such a recent window, averaged with weight change_alpha, until a full window holds only
+  // what came after the last change declared (recent_fraction 0: off).
+  T recent_fraction = T(0.5);
+  // A steady sea's largest over 60 hours (5-20 s seas, 30 records of 2 h): m0 +3.5 / −3.3 of
+  // the learnt scale, mean frequency +4.5 / −2.8 (a wave group's high-frequency tail moves
+  // it up more than down): each threshold is about one scale above those.
+  T recent_sigmas = T(4.5), recent_sigmas_frequency_up = T(5.5), recent_sigmas_frequency_down = T(4);
+  T recent_floor_m0 = T(0.2), recent_floor_frequency = T(0.03);  // log-RMS floors
+  std::size_t recent_learn_checks = 16;
   T default_omega_p_rad_s = T(0.63);
   T default_amplitude_m = T(1);
   AmplitudeMethod amplitude_method = AmplitudeMethod::band_moment;
@@ -99,6 +119,12 @@ class SeaStateEstimator {
     status_ = sea_state_settling;
     have_good_ = false;
     estimates_ = window_samples_ = 0;
+    following_left_ = change_test_held_ = 0;
+    recent_checks_ = 0;
+    recent_m0_var_ = recent_frequency_var_ = T(0);
+    update_kind_ = UpdateKind::full;
+    restart_average_ = false;
+    changes_followed_ = window_end_ = 0;
   }
 
   // One raw sample (gravity removed). True when a new estimate was published with this sample.
@@ -109,19 +135,27 @@ class SeaStateEstimator {
     phase_ = 0;
     buffer_[count_ % N] = y;
     ++count_;
+    if (change_test_held_ > 0) --change_test_held_;
     std::size_t length = 0;
+    UpdateKind kind = UpdateKind::full;
     if (count_ < N) {
       // A first sea state long before the full window: the window so far, from N/8 and at
       // every doubling (64, 128, 256 s at 4 Hz), Hann-windowed over its own length.
-      if (count_ >= N / 8 && (count_ & (count_ - 1)) == 0) length = count_;
+      if (count_ >= N / 8 && (count_ & (count_ - 1)) == 0) length = count_, kind = UpdateKind::provisional;
     } else if (++since_update_ >= o_.update_every) {
       since_update_ = 0;
       length = N;
+      if (following_left_ > 0) {
+        length = recent_samples(), kind = UpdateKind::following;
+        following_left_ = following_left_ > o_.update_every ? following_left_ - o_.update_every : 0;
+        if (following_left_ == 0) restart_average_ = true;  // the next full window holds only the new sea
+      }
     }
     if (!length) return published;
-    if (stage_ != Stage::idle) published = advance(all_stages) || published;  // one unfinished: at once
-    begin_update(length);
-    if (o_.update_stages_per_sample == 0) published = advance(all_stages) || published;
+    while (stage_ != Stage::idle) published = advance(all_stages) || published;  // one unfinished: at once
+    begin_update(length, kind);
+    if (o_.update_stages_per_sample == 0)
+      while (stage_ != Stage::idle) published = advance(all_stages) || published;
     return published;
   }
   bool updating() const noexcept { return stage_ != Stage::idle; }
@@ -132,6 +166,12 @@ class SeaStateEstimator {
   T bin_width_rad_s() const noexcept { return T(2) * T(pi) / (T(N) * dt_); }
   // Estimates published since reset, provisional ones included (0: the defaults are in use).
   std::size_t estimates() const noexcept { return estimates_; }
+  // Changes followed since reset (recent_fraction above), and whether one is being followed.
+  std::size_t changes_followed() const noexcept { return changes_followed_; }
+  bool following_change() const noexcept { return following_left_ > 0; }
+  // A bias step was detected: for one full window its leakage is in every periodogram, and
+  // no change of the sea is declared from the recent windows (the full window's test stays).
+  void note_bias_step() noexcept { change_test_held_ = N; }
 
   // For what runs on the same stream (delayed_heave.h): the anti-aliased samples at the
   // analysis rate, the averaged spectrum they give, and the anti-alias filter's response.
@@ -235,19 +275,32 @@ class SeaStateEstimator {
     return std::fmax(o_.omega_min_rad_s, T(3) * T(2) * T(pi) / (T(length) * dt_));
   }
   enum class Stage : unsigned char { idle, pack, passes, spectra, estimate };
+  // provisional: the first samples, before the first full window. full: the whole ring.
+  // recent_check: the newest recent_samples(), compared with the average after a full update,
+  // published only when the sea has changed. following: such a window while following a change.
+  enum class UpdateKind : unsigned char { provisional, full, recent_check, following };
+
+  std::size_t recent_samples() const noexcept {
+    return std::size_t(std::fmax(T(16), std::fmin(T(N), std::round(o_.recent_fraction * T(N)))));
+  }
+  bool recent_enabled() const noexcept { return o_.recent_fraction > T(0); }
 
   // The window is taken at once (the ring moves on); the rest in stages (advance).
-  void begin_update(std::size_t length) noexcept {
+  void begin_update(std::size_t length, UpdateKind kind) noexcept {
     // Hann-windowed periodogram → one-sided acceleration PSD per rad/s, averaged.
-    window_samples_ = length;
+    update_kind_ = kind;
+    if (kind != UpdateKind::recent_check) window_samples_ = length, window_end_ = count_;
     T power_sum = window_power_;
     if (length < N) {
+      // The newest `length` samples (a provisional window: all there are); a recent check's,
+      // of the full window just taken (staged, the ring may have moved on by a sample since).
+      const std::size_t first = window_end_ - length;
       T mean = T(0);
-      for (std::size_t i = 0; i < length; ++i) mean += buffer_[i] / T(length);
+      for (std::size_t i = 0; i < length; ++i) mean += buffer_[(first + i) % N] / T(length);
       power_sum = T(0);
       for (std::size_t i = 0; i < N; ++i) {
         const T w = i < length ? T(0.5) - T(0.5) * std::cos(T(2) * T(pi) * T(i) / T(length)) : T(0);
-        windowed_[i] = i < length ? w * (buffer_[i] - mean) : T(0);
+        windowed_[i] = i < length ? w * (buffer_[(first + i) % N] - mean) : T(0);
         power_sum += w * w;
       }
     } else {
@@ -275,13 +328,24 @@ class SeaStateEstimator {
           break;
         case Stage::spectra:
           real_fft_power_of(fft_, cos_, sin_, power_);
+          if (update_kind_ == UpdateKind::recent_check) {
+            if (!recent_changed(pending_power_sum_)) {
+              stage_ = Stage::idle;  // nothing published, nothing changed
+              break;
+            }
+            window_samples_ = pending_length_;
+          }
           average_spectra(pending_length_, pending_power_sum_);
           stage_ = Stage::estimate;
           break;
-        case Stage::estimate:
+        case Stage::estimate: {
           stage_ = Stage::idle;
           estimate(pending_length_);
+          // A full update is followed by the recent window's check, in stages of its own.
+          if (update_kind_ == UpdateKind::full && recent_enabled() && spectra_ > 0 && change_test_held_ == 0)
+            begin_update(recent_samples(), UpdateKind::recent_check);
           return true;
+        }
         case Stage::idle: break;
       }
     }
@@ -291,8 +355,25 @@ class SeaStateEstimator {
   void average_spectra(std::size_t length, T power_sum) noexcept {
     T alpha = spectra_ == 0 ? T(1) : std::fmin(T(1), T(o_.update_every) * dt_ / o_.spectrum_time_constant_s);
     const T scale = dt_ / (T(pi) * power_sum);
-    changed_ = spectra_ > 0 && length == N && sea_changed(scale);
+    changed_ = spectra_ > 0 && length == N && compare(scale, length).beyond(o_.change_ratio, o_.change_frequency_shift);
     if (changed_) alpha = std::fmax(alpha, o_.change_alpha);
+    switch (update_kind_) {
+      case UpdateKind::recent_check:  // the sea has changed: the newest window replaces the average
+        alpha = T(1);
+        changed_ = true;
+        following_left_ = N;
+        ++changes_followed_;
+        break;
+      case UpdateKind::following:  // following a change: the newest window, averaged
+        alpha = std::fmax(alpha, o_.change_alpha);
+        changed_ = true;
+        break;
+      case UpdateKind::full:
+        if (restart_average_) alpha = T(1), changed_ = true;
+        restart_average_ = false;
+        break;
+      case UpdateKind::provisional: break;
+    }
     for (std::size_t k = 0; k < N / 2; ++k) {
       const T p = scale * power_[k];
       spectrum_[k] += alpha * (p - spectrum_[k]);
@@ -328,6 +409,7 @@ class SeaStateEstimator {
     }
     const T best_energy = band_energy(T(best) * dw);
     T peak = refined_peak(best);
+    if (length < N) peak = provisional_peak(peak);
     // Hysteresis: stay with the tracked peak unless the new one is clearly more energetic.
     if (tracked_ > T(0) && std::fabs(peak - tracked_) > T(0.2) * tracked_ &&
         best_energy < o_.hysteresis * band_energy(tracked_))
@@ -370,14 +452,21 @@ class SeaStateEstimator {
     status_ = sea_state_ok;
   }
 
-  // Has the sea changed? The newest periodogram's heave variance m0 and mean frequency
-  // m1/m0 over the search band against the average's: a ratio beyond change_ratio in m0,
-  // or a shift beyond change_frequency_shift in m1/m0 (a single periodogram's m0 over the
-  // band is good to about ±15 %: well inside those).
-  bool sea_changed(T scale) const noexcept {
+  // The newest periodogram's heave variance m0 and mean frequency m1/m0 over the search band
+  // against the average's. The sea has changed when the m0 ratio is beyond change_ratio, or
+  // the frequency shift beyond change_frequency_shift (a single full periodogram's m0 over
+  // the band is good to about ±15 %: well inside those).
+  struct SpectrumChange {
+    T m0_ratio = T(1), frequency_ratio = T(1);
+    bool valid = false;
+    bool beyond(T ratio_limit, T shift_limit) const noexcept {
+      return valid && (m0_ratio > ratio_limit || m0_ratio < T(1) / ratio_limit || std::fabs(frequency_ratio - T(1)) > shift_limit);
+    }
+  };
+  SpectrumChange compare(T scale, std::size_t length) const noexcept {
     const T dw = bin_width_rad_s();
     T m0_new = T(0), m1_new = T(0), m0_avg = T(0), m1_avg = T(0);
-    const T lowest = lowest_heave_rad_s();
+    const T lowest = std::fmax(o_.omega_min_rad_s, T(3) * T(2) * T(pi) / (T(length) * dt_));  // lowest_heave_rad_s's, for this window
     for (std::size_t k = 1; k < N / 2; ++k) {
       const T w = T(k) * dw;
       if (w < lowest || w > o_.omega_max_rad_s) continue;
@@ -385,9 +474,33 @@ class SeaStateEstimator {
       const T now = std::fmax(scale * power_[k] - noise, T(0)) / w4, avg = std::fmax(spectrum_[k] - noise, T(0)) / w4;
       m0_new += now, m1_new += now * w, m0_avg += avg, m1_avg += avg * w;
     }
-    if (!(m0_new > T(0)) || !(m0_avg > T(0))) return false;
-    const T ratio = m0_new / m0_avg, shift = (m1_new / m0_new) / (m1_avg / m0_avg);
-    return ratio > o_.change_ratio || ratio < T(1) / o_.change_ratio || std::fabs(shift - T(1)) > o_.change_frequency_shift;
+    SpectrumChange c;
+    if (!(m0_new > T(0)) || !(m0_avg > T(0))) return c;
+    c.m0_ratio = m0_new / m0_avg, c.frequency_ratio = (m1_new / m0_new) / (m1_avg / m0_avg), c.valid = true;
+    return c;
+  }
+
+  // The recent window (its own Hann power sum) against the average: beyond recent_sigmas of
+  // the scale learnt so far. Each check that declares nothing teaches the scale, clipped at
+  // 3 of it (so that a change building up does not raise its own yardstick).
+  bool recent_changed(T power_sum) noexcept {
+    const SpectrumChange c = compare(dt_ / (T(pi) * power_sum), recent_samples());
+    if (!c.valid) return false;
+    const T lm = std::log(c.m0_ratio), lf = std::log(c.frequency_ratio);
+    const T sm = std::fmax(std::sqrt(recent_m0_var_), o_.recent_floor_m0), sf = std::fmax(std::sqrt(recent_frequency_var_), o_.recent_floor_frequency);
+    const bool learnt = recent_checks_ >= o_.recent_learn_checks;
+#ifdef HK_ZDEBUG
+    HK_ZDEBUG(double(count_) * double(dt_), double(lm / sm), double(lf / sf), learnt);
+#endif
+    if (learnt && (std::fabs(lm) > o_.recent_sigmas * sm || lf > o_.recent_sigmas_frequency_up * sf ||
+                   -lf > o_.recent_sigmas_frequency_down * sf))
+      return true;
+    const T a = T(1) / T(std::min<std::size_t>(recent_checks_ + 1, 4 * o_.recent_learn_checks));
+    const T m2 = recent_checks_ ? std::fmin(lm * lm, T(9) * sm * sm) : lm * lm, f2 = recent_checks_ ? std::fmin(lf * lf, T(9) * sf * sf) : lf * lf;
+    recent_m0_var_ += a * (m2 - recent_m0_var_);
+    recent_frequency_var_ += a * (f2 - recent_frequency_var_);
+    ++recent_checks_;
+    return false;
   }
 
   // The peak between bins: a parabola through log S at bins k − 1, k, k + 1.
@@ -398,6 +511,24 @@ class SeaStateEstimator {
     const T curvature = l0 - T(2) * l1 + l2;
     T peak = T(k) * dw;
     if (curvature < T(0)) peak += dw * std::fmax(T(-0.5), std::fmin(T(0.5), T(0.5) * (l0 - l2) / curvature));
+    return peak;
+  }
+
+  // A short window's highest bin scatters by ±15 % (a 256-s window of an 8-s sea read 0.66 for
+  // 0.785 rad/s): its periodogram has a few degrees of freedom a bin. The spectrum's centroid
+  // over [0.8, 1.25]× the peak averages a dozen bins. A JONSWAP spectrum's centroid there is
+  // 1.017-1.027 ωp for γ 1-7, so ÷ 1.02; twice, the band re-centred on the first answer.
+  T provisional_peak(T peak) const noexcept {
+    const T dw = bin_width_rad_s();
+    for (int pass = 0; pass < 2; ++pass) {
+      T m0 = T(0), m1 = T(0);
+      for (std::size_t k = 1; k < N / 2; ++k) {
+        const T w = T(k) * dw;
+        if (w >= T(0.8) * peak && w <= T(1.25) * peak) m0 += heave_psd(k), m1 += heave_psd(k) * w;
+      }
+      if (!(m0 > T(0))) break;
+      peak = m1 / m0 / T(1.02);
+    }
     return peak;
   }
 
@@ -435,6 +566,12 @@ class SeaStateEstimator {
   unsigned status_ = sea_state_settling;
   bool have_good_ = false, changed_ = false;
   std::size_t estimates_ = 0, window_samples_ = 0;
+  std::size_t following_left_ = 0, changes_followed_ = 0;  // decimated samples left following a change
+  std::size_t recent_checks_ = 0, change_test_held_ = 0;
+  T recent_m0_var_ = T(0), recent_frequency_var_ = T(0);  // the recent test's learnt log-scales
+  UpdateKind update_kind_ = UpdateKind::full;
+  bool restart_average_ = false;
+  std::size_t window_end_ = 0;  // count_ when the latest window other than a recent check was taken
 };
 
 }  // namespace heavekit::runtime
