@@ -167,6 +167,8 @@ TEST_CASE("changing seas: followed from the newest half window; a calm sea growi
       CHECK(now < before);
       if (followed[i].higher_order) CHECK(now < 0.9 * before);  // 0.121 against 0.153 m (measured)
       CHECK(followed[i].bias_steps_detected == 0);
+      CHECK(followed[i].sea_changes_followed == 1);
+      CHECK(full_only[i].sea_changes_followed == 0);
     }
   }
   sim::Scenario s = sim::scenario("paper-table1");

@@ -104,6 +104,7 @@ void record(Filter& filter, const std::vector<double>& a, double rate, const Run
   }
   r.rejected_samples = filter.rejected_samples();
   r.bias_steps_detected = filter.bias_steps_detected();
+  r.sea_changes_followed = filter.sea_state_estimator().changes_followed();
 }
 
 template <class Options>

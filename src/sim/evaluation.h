@@ -58,6 +58,7 @@ struct FilterRun {
   std::vector<float> omega_p_rad_s, amplitude_m, omega_c_rad_s;  // estimates and design per sample
   std::size_t rejected_samples = 0;
   std::size_t bias_steps_detected = 0;
+  std::size_t sea_changes_followed = 0;  // changes the sea-state estimator declared and followed
   std::vector<DelayedRun> delayed;
 };
 

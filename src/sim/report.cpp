@@ -82,6 +82,7 @@ nlohmann::json filters_report(const std::vector<FilterRun>& runs, const std::vec
         {"omega_c_mean_rad_s", number_or_null(s.omega_c_mean_rad_s, ok)},
         {"rejected_samples", runs[i].rejected_samples},
         {"bias_steps_detected", runs[i].bias_steps_detected},
+        {"sea_changes_followed", runs[i].sea_changes_followed},
         {"status_seen", status_names(s.status_seen)},
     };
   }
