@@ -34,6 +34,7 @@ extern "C" void observer_start(heavekit_real sample_rate_hz, heavekit_real sigma
   o.sample_rate_hz = sample_rate_hz;
   o.sigma2 = sigma2_m2_s3;
   o.background_design = true;
+  o.sea.update_stages_per_sample = 1;  // the estimator's update spread over samples, as the C interface does
   observer = new (observer_bytes) Observer(o);
   smoother = new (smoother_bytes) Smoother(Real(FIRMWARE_OBSERVER_DELAY_S), sample_rate_hz);
   observer->attach(*smoother);

@@ -103,6 +103,7 @@ void heavekit_default_options(heavekit_options* o) {
   o->spectral = 0;
   o->transients = 1;
   o->power_on_estimate = 1;
+  o->follow_sea_changes = 1;
   o->delay_s = Real(0);
   o->delayed_design_units_per_step = 1;
   o->estimator_stages_per_sample = 1;
@@ -144,6 +145,7 @@ heavekit_result heavekit_init_checked(heavekit_filter* filter, const heavekit_op
   a.bias_steps.enabled = o->transients != 0;
   a.power_on_estimate = o->power_on_estimate != 0;
   a.sea.update_stages_per_sample = o->estimator_stages_per_sample;
+  if (!o->follow_sea_changes) a.sea.recent_fraction = Real(0);
   DelayedOptions<Real> d;
   if (o->delay_s > Real(0)) d.delay_s = o->delay_s;
   d.design_units_per_step = o->delayed_design_units_per_step;

@@ -99,6 +99,10 @@ typedef struct heavekit_options {
    * against 0.19 m without); it costs 0.33 M instructions a sample in software double on an
    * M4F for up to 120 s. 0: the transient correction alone. */
   int power_on_estimate;
+  /* 1 (the default): after each full spectrum the estimator tests its newest half window for
+   * a sea that changed within minutes, and follows it (SeaStateOptions::recent_fraction; a
+   * second FFT every 32 s). 0: the full window's own test alone. */
+  int follow_sea_changes;
 } heavekit_options;
 
 typedef struct heavekit_output {

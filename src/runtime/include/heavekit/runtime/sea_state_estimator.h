@@ -298,8 +298,14 @@ class SeaStateEstimator {
       T mean = T(0);
       for (std::size_t i = 0; i < length; ++i) mean += buffer_[(first + i) % N] / T(length);
       power_sum = T(0);
+      // A length that divides N (N/8, N/4, N/2: a power of two) reads its Hann window from the
+      // full one's table, bit for bit what cos() gives: 1024 cos() in the sample otherwise,
+      // 0.11 M instructions on an M7 every 32 s for the recent window's check.
+      const std::size_t stride = N % length == 0 ? N / length : 0;
       for (std::size_t i = 0; i < N; ++i) {
-        const T w = i < length ? T(0.5) - T(0.5) * std::cos(T(2) * T(pi) * T(i) / T(length)) : T(0);
+        const T w = i >= length ? T(0)
+                    : stride    ? window_[i * stride]
+                                : T(0.5) - T(0.5) * std::cos(T(2) * T(pi) * T(i) / T(length));
         windowed_[i] = i < length ? w * (buffer_[(first + i) % N] - mean) : T(0);
         power_sum += w * w;
       }
