@@ -270,8 +270,8 @@ class SeaStateEstimator {
   // the first provisional one (64 s) at 0.29 rad/s, and a 256-sample window (a short
   // record's) there too. Without it a 5 s sea's provisional estimates took that leakage for
   // a swell: 1.2 m RMS over its first 300 s.
-  T lowest_heave_rad_s() const noexcept {
-    const std::size_t length = window_samples_ ? window_samples_ : N;
+  T lowest_heave_rad_s() const noexcept { return lowest_heave_rad_s(window_samples_ ? window_samples_ : N); }
+  T lowest_heave_rad_s(std::size_t length) const noexcept {
     return std::fmax(o_.omega_min_rad_s, T(3) * T(2) * T(pi) / (T(length) * dt_));
   }
   enum class Stage : unsigned char { idle, pack, passes, spectra, estimate };
@@ -472,7 +472,7 @@ class SeaStateEstimator {
   SpectrumChange compare(T scale, std::size_t length) const noexcept {
     const T dw = bin_width_rad_s();
     T m0_new = T(0), m1_new = T(0), m0_avg = T(0), m1_avg = T(0);
-    const T lowest = std::fmax(o_.omega_min_rad_s, T(3) * T(2) * T(pi) / (T(length) * dt_));  // lowest_heave_rad_s's, for this window
+    const T lowest = lowest_heave_rad_s(length);  // of the window compared
     for (std::size_t k = 1; k < N / 2; ++k) {
       const T w = T(k) * dw;
       if (w < lowest || w > o_.omega_max_rad_s) continue;
