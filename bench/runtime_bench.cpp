@@ -2,6 +2,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "heavekit/runtime/discrete_filter.h"
@@ -19,6 +20,39 @@ const std::vector<double>& wave_input() {
     // the bias-step detector would rightly take for one.
     const double omega = 2.0 * M_PI * 65.0 / (double(v.size()) * 0.01);
     for (std::size_t k = 0; k < v.size(); ++k) v[k] = -1.2 * std::sin(omega * 0.01 * double(k));
+    return v;
+  }();
+  return input;
+}
+
+// A sea, for the observer: it fits a model to the spectrum and refuses a line, so on
+// wave_input() it stays at its defaults and re-fits at every estimate (99 fits an hour
+// against 9-22 on JONSWAP seas, measured). JONSWAP Hs 4 m, Tp 11 s, γ 3.3, as heave
+// acceleration, by components on the record's own frequency grid (so it repeats without a
+// jump), with white noise of 0.01 m/s² a sample (σn² 1e-6) that repeats with it.
+const std::vector<double>& sea_input() {
+  static const std::vector<double> input = [] {
+    const std::size_t n = std::size_t(1) << 17;  // 1310.72 s at 100 Hz
+    const double dt = 0.01, d_omega = 2.0 * M_PI / (double(n) * dt), omega_p = 2.0 * M_PI / 11.0;
+    std::vector<double> omega, power, phase;  // power: the shape's S(ω) Δω
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> uniform(0.0, 2.0 * M_PI);
+    double m0 = 0.0;
+    for (std::size_t k = std::size_t(0.35 / d_omega); double(k) * d_omega < 2.5; ++k) {
+      const double w = double(k) * d_omega, sigma = w <= omega_p ? 0.07 : 0.09;
+      const double shape = std::pow(w, -5.0) * std::exp(-1.25 * std::pow(omega_p / w, 4.0)) *
+                           std::pow(3.3, std::exp(-(w - omega_p) * (w - omega_p) / (2.0 * sigma * sigma * omega_p * omega_p)));
+      omega.push_back(w), power.push_back(shape * d_omega), phase.push_back(uniform(random));
+      m0 += shape * d_omega;
+    }
+    const double hs_m = 4.0, scale = (hs_m / 4.0) * (hs_m / 4.0) / m0;  // m0 = (Hs/4)²
+    std::vector<double> v(n);
+    std::normal_distribution<double> noise(0.0, 0.01);
+    for (std::size_t j = 0; j < n; ++j) v[j] = noise(random);
+    for (std::size_t i = 0; i < omega.size(); ++i) {
+      const double a = std::sqrt(2.0 * power[i] * scale) * omega[i] * omega[i];
+      for (std::size_t j = 0; j < n; ++j) v[j] -= a * std::cos(omega[i] * dt * double(j) + phase[i]);
+    }
     return v;
   }();
   return input;
@@ -162,16 +196,21 @@ BENCHMARK_TEMPLATE(BM_AdaptiveWithDelayed, float)->Iterations(3200000);
 #include "heavekit/runtime/heave_observer.h"
 
 namespace {
-// The observer per sample at 100 Hz, amortized over 9 hours of input: its estimator, its
+// The observer per sample at 100 Hz, amortized over 9 hours of a sea (sea_input): its estimator, its
 // spectrum fits and Riccati solves (every 128 s once settled), the time-varying gain from
 // power-on; compare with BM_DiscreteHeaveFilterStep<double>, and see BM_ObserverRedesign.
 template <class T>
 void BM_ObserverStep(benchmark::State& state) {
   using namespace heavekit::runtime;
-  static HeaveObserver<T> observer{ObserverOptions<T>{}};
-  const auto& input = wave_input();
+  static HeaveObserver<T> observer{[] {
+    ObserverOptions<T> o;
+    o.sigma2 = T(1e-6);  // sea_input()'s noise
+    return o;
+  }()};
+  const auto& input = sea_input();
+  const std::size_t mask = input.size() - 1;
   std::size_t k = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(observer.step(T(9.80665 + input[k++ & 0xffff])));
+  for (auto _ : state) benchmark::DoNotOptimize(observer.step(T(9.80665 + input[k++ & mask])));
 }
 BENCHMARK_TEMPLATE(BM_ObserverStep, double)->Iterations(3200000);
 BENCHMARK_TEMPLATE(BM_ObserverStep, float)->Iterations(3200000);

@@ -10,6 +10,7 @@
 #include "heavekit/runtime/bias_step_detector.h"
 #include "heavekit/runtime/transient_correction.h"
 #include "sim/evaluation.h"
+#include "sim/events.h"
 #include "sim/scenario.h"
 
 using namespace heavekit;
@@ -188,6 +189,47 @@ TEST_CASE("changing seas: followed from the newest half window; a calm sea growi
                                     << peak(run.heave_m, trial.truth.heave_m, 1200, 1860, s.sample_rate_hz) << " m");
     CHECK(over < (run.higher_order ? 0.5 : 0.28));  // 0.38 and 0.21 m (measured; 0.82 and 0.31 before)
     CHECK(run.bias_steps_detected == 0);
+  }
+}
+// heave_settling on the runtime's evidence (issue 16, item 4). The higher order warms every
+// start-up design up in the shadow; the bit now holds through such a warm-up only while the
+// shadow's heave is more than ¾ of the spec max(5 cm, 5 % Ap) from the output's
+// (AdaptiveOptions::settling_take_over_fraction). Before, it held through every one, and so
+// was last set when the estimator's six spectra were in: at 704 s on every sea (measured).
+TEST_CASE("heave_settling: the higher order's bit clears on evidence, not after six spectra; while clear its 60-s RMS is within spec") {
+  const codegen::LoadedDesignTables tables = codegen::load_design_tables(
+      std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
+  sim::RunOptions o;
+  o.families = {};
+  o.higher_order = true;
+  // Last set at 258, 180 and 647 s (measured); bimodal's first full spectrum moves the design
+  // by more than the threshold, and its take-over left 0.1 m for a minute: held there.
+  const struct {
+    const char* name;
+    double last_set_below_s, last_set_above_s;
+  } cases[] = {{"transients", 400.0, 0.0}, {"realistic-mems", 400.0, 0.0}, {"bimodal", 704.0, 600.0}};
+  for (const auto& c : cases) {
+    INFO(c.name);
+    const sim::Scenario s = sim::scenario(c.name);
+    const sim::Trial trial = sim::run_trial(s);
+    o.sigma2_m2_s3 = s.imu.sigma2_m2_s3;
+    const auto runs = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+    REQUIRE(runs.size() == 1);
+    const sim::Score score = sim::score(runs[0], trial.truth.heave_m, s.sample_rate_hz, true);
+    WARN(c.name << ": the higher order's heave_settling last set at " << score.settling_time_s << " s");
+    CHECK(score.settling_time_s < c.last_set_below_s);
+    CHECK(score.settling_time_s > c.last_set_above_s);
+    if (c.last_set_above_s > 0.0) continue;  // bimodal's settled 60-s RMS itself exceeds the spec at times
+    // Every 60-s window that starts while the bit is clear, up to the next event, is within spec.
+    double end_s = s.duration_s;
+    for (const sim::Event& e : sim::events_of(s))
+      if (e.t_s > 0.0) end_s = std::min(end_s, e.t_s);
+    const double rate = s.sample_rate_hz;
+    double worst = 0.0;
+    for (double t = 0.0; t + 60.0 <= end_s; t += 1.0)
+      if (!(runs[0].status[std::size_t(t * rate)] & runtime::heave_settling)) worst = std::max(worst, rms(runs[0].heave_m, trial.truth.heave_m, t, t + 60.0, rate));
+    WARN(c.name << ": worst 60-s RMS while clear " << worst << " m, spec " << score.spec_tolerance_m << " m");
+    CHECK(worst < score.spec_tolerance_m);
   }
 }
 #endif

@@ -92,6 +92,11 @@ struct AdaptiveOptions {
   // use or the one warming up) gets a short warm-up, and abandons a warm-up for a design it has left.
   T jump_fraction = T(0.1);
   T jump_warm_up_time_constants = T(1.5);
+  // heave_settling holds through a start-up warm-up only while its take-over would move the
+  // output by more than this share of the spec max(5 cm, 5 % Ap): the RMS over a wave period
+  // of the shadow's heave less the output's. A take-over that moves it by less leaves the
+  // output within spec wherever the family's settled error is within two thirds of it.
+  T settling_take_over_fraction = T(0.75);
   bool adapt = true;              // false: keep the design for the sea's defaults (a fixed filter);
                                   // the sea state is still estimated and reported
   // The higher order designs for the lowest significant spectral peak (PeakChoice): on a
@@ -159,6 +164,7 @@ class AdaptiveHeaveFilter {
     corrector_.configure(o_.transients, o_.sample_rate_hz);
     detector_.configure(o_.bias_steps, o_.sample_rate_hz, o_.sigma2);
     redesign(o_.sea.default_omega_p_rad_s, o_.sea.default_amplitude_m);
+    take_over_ms_m2_ = spec_m() * spec_m();  // no evidence yet: as if a take-over moved the output by the spec
   }
 
   AdaptiveOutput<T> step(T a_z) noexcept {
@@ -217,6 +223,8 @@ class AdaptiveHeaveFilter {
     if (shadow_left_ > T(0)) {
       status |= heave_redesigning;
       const HeaveOutput<T> next = shadow_.step(shadow_coefficients_, u_filter);
+      const T d = next.heave_m - out.heave_m;  // what the take-over will move the output by
+      if (std::isfinite(d)) take_over_ms_m2_ += take_over_alpha_ * (d * d - take_over_ms_m2_);
       shadow_left_ -= T(1);
       if (shadow_left_ < fade_samples_) {  // fading over, linearly
         const T w = T(1) - shadow_left_ / fade_samples_;
@@ -358,14 +366,23 @@ class AdaptiveHeaveFilter {
     if (!bias_step_episode_ && corrector_.active() &&
         (corrector_.correction_sd_m() > firm_limit_m() || corrector_.elapsed_s() < T(4) * T(pi) / designed_omega_p_))
       return true;
-    // A start-up design warming up (the higher order's): its take-over, on the first full
-    // spectrum, leaves 0.1 m for a minute on 16–20 s seas and on the bimodal one (measured).
-    // Not a jumped design's warm-up in a family that otherwise retunes: the design in use
-    // serves meanwhile (held, pole-zero's bit cleared at 634 s on `transients`, not 205 s).
-    return shadow_left_ > T(0) && estimator_settling_ && shadow_always();
+    // A start-up design warming up (the higher order's) whose take-over would move the output
+    // (settling_take_over_fraction): on the first full spectrum it left 0.1 m for a minute on
+    // 16–20 s seas and on the bimodal one (measured), and there the shadow's heave is that far
+    // from the output's. Held through every such warm-up instead, the bit waited out the
+    // estimator's six spectra (704 s) on every sea. Not a jumped design's warm-up in a family
+    // that otherwise retunes: the design in use serves meanwhile (held, pole-zero's bit cleared
+    // at 634 s on `transients`, not 205 s).
+    return shadow_left_ > T(0) && estimator_settling_ && shadow_always() && take_over_ms_m2_ > take_over_limit_m2();
   }
 
-  T firm_limit_m() const noexcept { return T(0.25) * std::fmax(T(0.05), T(0.05) * designed_amplitude_); }
+  T take_over_limit_m2() const noexcept {
+    const T limit = o_.settling_take_over_fraction * spec_m();
+    return limit * limit;
+  }
+
+  T spec_m() const noexcept { return std::fmax(T(0.05), T(0.05) * designed_amplitude_); }
+  T firm_limit_m() const noexcept { return T(0.25) * spec_m(); }
 
   bool shadow_always() const noexcept {
     return o_.redesign == Redesign::shadow || (o_.redesign == Redesign::automatic && o_.family == FilterFamily::higher_order);
@@ -447,6 +464,7 @@ class AdaptiveHeaveFilter {
     designed_omega_p_ = omega_p;
     designed_amplitude_ = amplitude;
     drift_alpha_ = T(0.5) * design_.omega_c_rad_s / o_.sample_rate_hz;
+    take_over_alpha_ = omega_p / (T(2) * T(pi) * o_.sample_rate_hz);
     drift_limit_ = std::fmax(o_.drift_limit_m, o_.drift_limit_fraction * amplitude);
     lookup_status_ = status;
   }
@@ -503,6 +521,7 @@ class AdaptiveHeaveFilter {
   std::size_t bias_steps_detected_ = 0;
   T bias_step_left_ = T(0), last_bias_step_m_s2_ = T(0), last_bias_step_sample_ = T(0);  // samples
   bool bias_step_open_ = false, bias_step_episode_ = false;  // the episode running is a bias step's
+  T take_over_ms_m2_ = T(0), take_over_alpha_ = T(0);  // (shadow − output)², averaged over a wave period [m²]
 };
 
 }  // namespace heavekit::runtime
