@@ -129,8 +129,8 @@ class HeaveObserver {
     shape_ = jonswap_shape_for(double(o_.jonswap_gamma));
     SeaModel m = shape_at(shape_, double(o_.default_omega_p_rad_s), 1.0);
     ObserverDesign d = design_observer(m, design_options_);
-    if (d.valid && d.heave_rms_m > 0.0) {  // scaled to the default amplitude: Ap = √2 · RMS
-      m.log_gain += std::log(double(o_.default_amplitude_m) / (std::sqrt(2.0) * d.heave_rms_m));
+    if (d.valid && d.heave_rms_m > 0.0) {  // scaled to the default amplitude
+      m.log_gain += 0.5 * std::log(amplitude_variance_scale(double(o_.default_amplitude_m), d.heave_rms_m));
       d = design_observer(m, design_options_);
     }
     model_ = m;

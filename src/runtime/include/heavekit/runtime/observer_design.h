@@ -44,6 +44,14 @@ struct ObserverDesign {
   bool valid = false;
 };
 
+// What scales a model of heave RMS heave_rms_m to a sea of amplitude Ap, as the sea-state
+// estimate defines it (Ap = √2 · RMS): the factor on the model's variance, Ap² / (2 RMS²), so
+// on its gain K the factor's root. Both the observer's default sea and the power-on estimate's
+// are scaled so.
+inline double amplitude_variance_scale(double amplitude_m, double heave_rms_m) noexcept {
+  return amplitude_m * amplitude_m / (2.0 * heave_rms_m * heave_rms_m);
+}
+
 struct ObserverDesignOptions {
   double sample_rate_hz = 100.0;
   double sigma2 = 1e-4;            // σn² [(m/s²)²·s]

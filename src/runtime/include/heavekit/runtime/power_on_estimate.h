@@ -56,8 +56,9 @@ class PowerOnEstimate {
     SeaModel m = shape_at(jonswap_shape_for(o.gamma), o.omega_p_rad_s, 1.0);
     discretize_sea_model(m, d, design_);
     if (!(design_.heave_rms_m > 0.0) || !std::isfinite(design_.heave_rms_m)) return;
-    // Scaled to the default amplitude (Ap = √2 · RMS): the sea's input and its covariance by the square.
-    const double scale = o.amplitude_m * o.amplitude_m / (2.0 * design_.heave_rms_m * design_.heave_rms_m);
+    // Scaled to the default amplitude: the sea's input noise and its covariance by the factor
+    // (a second discretization of the scaled model would give the same).
+    const double scale = amplitude_variance_scale(o.amplitude_m, design_.heave_rms_m);
     for (std::size_t i = 0; i < ns; ++i)
       for (std::size_t j = 0; j < ns; ++j) design_.Qd(i, j) *= scale, design_.sea_covariance(i, j) *= scale;
     valid_ = all_finite(design_.Phi) && all_finite(design_.Qd) && all_finite(design_.sea_covariance);
