@@ -31,6 +31,7 @@
 #include "heavekit/runtime/innovation_step_test.h"
 #include "heavekit/runtime/observer_design.h"
 #include "heavekit/runtime/observer_redesign.h"
+#include "heavekit/runtime/observer_switch.h"
 #include "heavekit/runtime/sea_model_fit.h"
 #include "heavekit/runtime/spectrum_nodes.h"
 #include "heavekit/runtime/steady_kalman.h"
@@ -518,37 +519,13 @@ class HeaveObserver {
     if (measured_model_ && !refused_ && j.full_window) full_window_model_ = true;
   }
 
-  // Bumpless: the new sea state is E[x | heave, rate, sea acceleration] under its stationary
-  // covariance Σ: x = G m, G = Σ Cᵀ (C Σ Cᵀ)⁻¹, C the three rows, m the old filter's values;
-  // its covariance Σ − G C Σ + G E Gᵀ (E: m's own error covariance, from the old filter's P)
-  // starts the time-varying gain, which then learns fast what the mapping could not carry over
-  // (a steady gain on the mapped state left 0.1–0.25 m for minutes at each switch, measured).
-  // The mapping into design d: its state into `x`, its sea covariance into `conditional`.
+  // Bumpless (observer_switch.h): the new design's state from the old filter's heave, rate
+  // and acceleration, into `x`; its sea covariance given them into `conditional`.
   bool map_state(const ObserverDesign& d, T (&x)[n], Matrix<ns, ns>& conditional) const noexcept {
     Matrix<3, n> old_rows;
     for (std::size_t i = 0; i < n; ++i)
       old_rows(0, i) = cp_d_[i], old_rows(1, i) = design_.Cv(0, i), old_rows(2, i) = i < ns ? h_d_[i] : 0.0;
-    double values[3] = {0.0, 0.0, 0.0};
-    for (int r = 0; r < 3; ++r)
-      for (std::size_t i = 0; i < n; ++i) values[r] += old_rows(std::size_t(r), i) * double(xt_[i]);
-    const Matrix<3, 3> E = old_rows * P_post() * transpose(old_rows);
-    Matrix<3, ns> C;
-    for (std::size_t j = 0; j < ns; ++j) C(0, j) = d.Cp(0, j), C(1, j) = d.Cv(0, j), C(2, j) = d.H(0, j);
-    const Matrix<ns, 3> SC = d.sea_covariance * transpose(C);
-    Matrix<3, ns> Gt = transpose(SC);  // Gᵀ = (C Σ Cᵀ)⁻¹ C Σ
-    const bool mapped = solve(C * SC, Gt);
-    for (std::size_t i = 0; i < ns; ++i) {
-      double s = 0.0;
-      if (mapped)
-        for (int k = 0; k < 3; ++k) s += Gt(std::size_t(k), i) * values[k];
-      x[i] = T(s);
-    }
-    x[n - 1] = xt_[n - 1];
-    conditional = d.sea_covariance;
-    if (!mapped) return false;
-    const Matrix<ns, 3> G = transpose(Gt);
-    conditional = d.sea_covariance + (-1.0) * (G * transpose(SC)) + G * E * Gt;
-    return true;
+    return map_observer_state(old_rows, xt_, P_post(), d, x, conditional);
   }
 
   void switch_to(const SeaModel& m, const ObserverDesign& d, const typename InnovationStepTest<T>::Signature* signature = nullptr) noexcept {
