@@ -52,6 +52,28 @@ TEST_CASE("simulate --json has the documented shape, with Table 1's percentages"
   CHECK(j["run"]["simulated_seconds_per_second"].get<double>() > 100.0);
 }
 
+// The observer and the higher order carry Family::standard as a placeholder: neither may be
+// taken for the standard filter (the observer was: "standard 894 % of standard"), and the
+// text report lists the observer as the JSON does. --fixed holds the observer's model too.
+TEST_CASE("simulate with the observer: its row in the text report, percentages of the real standard filter, --fixed holds its model") {
+  const auto text = run_cli("simulate --scenario wind-sea --duration 900 --filters standard,observer --no-limit", source);
+  REQUIRE(text.exit_code == 0);
+  CHECK_THAT(text.out, Catch::Contains("\nobserver "));
+  const auto r = run_cli("simulate --scenario wind-sea --duration 900 --filters standard,higher-order,observer --no-limit --json", source);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["filters"]["standard"]["rms_pct_of_standard"].get<double>() == Approx(100.0));
+  const double observer_pct = j["filters"]["observer"]["rms_pct_of_standard"].get<double>();
+  CHECK(observer_pct == Approx(100.0 * j["filters"]["observer"]["rms_m"].get<double>() / j["filters"]["standard"]["rms_m"].get<double>()));
+  CHECK(observer_pct < 100.0);
+  const auto fixed = run_cli("simulate --scenario wind-sea --duration 900 --filters observer --fixed --no-limit --json", source);
+  REQUIRE(fixed.exit_code == 0);
+  const auto fixed_report = nlohmann::json::parse(fixed.out);
+  const auto& held = fixed_report["filters"]["observer"];
+  CHECK(held["settled"].get<bool>());  // its own 1σ is the evidence for a model it was given
+  CHECK(held["omega_p_estimated_rad_s"].is_number());
+}
+
 TEST_CASE("simulate: the scenario list, the Table-1 comparison, fixed mode and the time series") {
   const auto list = run_cli("simulate --list-scenarios", source);
   REQUIRE(list.exit_code == 0);

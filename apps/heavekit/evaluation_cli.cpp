@@ -50,7 +50,7 @@ CLI::Validator finite_in(double lo, double hi) {
 void EvaluationCli::add_to(CLI::App& app, const std::string& series_flag) {
   app.add_option("--filters", filters, "comma-separated families: standard, lead-lag, zero-displacement, pole-zero, and each with spectral- (spectral-pole-zero: the variant for the spectrum-weighted error), higher-order, and observer (the Kalman observer of the measured spectrum)")
       ->capture_default_str();
-  auto* fixed_flag = app.add_flag("--fixed", fixed, "fixed designs at the nominal sea state (no adaptation)");
+  auto* fixed_flag = app.add_flag("--fixed", fixed, "fixed designs at the nominal sea state (no adaptation; the observer holds its default model there)");
   app.add_flag("--adaptive", "adapt the designs to the estimated sea state (the default)")->excludes(fixed_flag);
   app.add_option("--tables", tables, "table JSON written by `heavekit sweep`")->capture_default_str();
   app.add_option("--higher-order-tables", higher_order_tables, "the higher-order family's table JSON (`heavekit sweep-higher-order`)")

@@ -151,6 +151,7 @@ FilterRun run_observer(const std::vector<double>& a, double rate, const RunOptio
   ao.bias_walk_m2_s5 = o.bias_walk_m2_s5;
   ao.default_omega_p_rad_s = o.nominal_omega_p_rad_s;
   ao.default_amplitude_m = o.nominal_amplitude_m;
+  ao.adapt = o.adaptive;  // fixed: the default sea's model throughout, as the families keep theirs
   shorter_window_proportions(ao, N);
   ao.bias_steps.enabled = o.transient_correction;
   ao.background_design = o.design_latency_s >= 0.0;

@@ -49,6 +49,7 @@ const std::vector<std::string>& reported_names() {
     for (Family f : all_families) n.push_back(json_name(f));
     for (Family f : all_families) n.push_back(std::string("spectral_") + json_name(f));
     n.push_back("higher_order");
+    n.push_back("observer");
     return n;
   }();
   return names;
@@ -59,7 +60,8 @@ const std::vector<std::string>& reported_names() {
 nlohmann::json filters_report(const std::vector<FilterRun>& runs, const std::vector<Score>& scores) {
   const Score* standard = nullptr;
   for (std::size_t i = 0; i < runs.size(); ++i)
-    if (runs[i].family == Family::standard && !runs[i].spectral && scores[i].settled) standard = &scores[i];
+    if (runs[i].family == Family::standard && !runs[i].spectral && !runs[i].higher_order && !runs[i].observer && scores[i].settled)
+      standard = &scores[i];
   nlohmann::json j = nlohmann::json::object();
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const Score& s = scores[i];

@@ -548,7 +548,9 @@ class HeaveObserver {
   // and only the directions it could not carry are learnt again (counting it, realistic-mems
   // at Tp 20 s was settling until 3160 s of its 3600, measured).
   bool settling() const noexcept {
-    if (!full_window_model_) return true;  // a provisional spectrum's model: its own 1σ is not evidence yet
+    // A provisional spectrum's model: its own 1σ is not evidence yet. A model held (adapt
+    // false) is the caller's, and its 1σ the evidence there is.
+    if (o_.adapt && !full_window_model_) return true;
     const double tolerance = std::fmax(0.05, 0.05 * designed_amplitude_m_);
     return (switching_ ? design_.heave_sd_m : heave_sd_m()) > double(o_.firm_fraction) * tolerance;
   }
