@@ -55,10 +55,11 @@ TEST_CASE("simulate --json has the documented shape, with Table 1's percentages"
 // The observer and the higher order carry Family::standard as a placeholder: neither may be
 // taken for the standard filter (the observer was: "standard 894 % of standard"), and the
 // text report lists the observer as the JSON does. --fixed holds the observer's model too.
-TEST_CASE("simulate with the observer: its row in the text report, percentages of the real standard filter, --fixed holds its model") {
-  const auto text = run_cli("simulate --scenario wind-sea --duration 900 --filters standard,observer --no-limit", source);
+TEST_CASE("simulate with the observer: its row in the text report, percentages of the real standard filter, --fixed holds its model; delayed errors under --no-limit") {
+  const auto text = run_cli("simulate --scenario wind-sea --duration 900 --filters standard,observer --delay 5 --no-limit", source);
   REQUIRE(text.exit_code == 0);
   CHECK_THAT(text.out, Catch::Contains("\nobserver "));
+  CHECK_THAT(text.out, Catch::Contains("\n  D 5 s: standard "));  // the delayed errors without a limit to divide by
   const auto r = run_cli("simulate --scenario wind-sea --duration 900 --filters standard,higher-order,observer --no-limit --json", source);
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.out);

@@ -1,5 +1,6 @@
 #include "sim/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -213,11 +214,21 @@ std::string report_text(const nlohmann::json& r) {
       out << "\n";
     }
   }
-  if (r.contains("causal_limit") && r["causal_limit"].contains("delayed") && !r["causal_limit"]["delayed"].empty()) {
+  // The delays the filters ran, in their order; each with its limit where one was computed
+  // (--no-limit: the errors alone).
+  std::vector<double> delays;
+  for (const std::string& name : reported_names())
+    if (r.at("filters").contains(name) && r["filters"][name].contains("delayed"))
+      for (const auto& d : r["filters"][name]["delayed"])
+        if (std::find(delays.begin(), delays.end(), d["delay_s"].get<double>()) == delays.end()) delays.push_back(d["delay_s"].get<double>());
+  if (!delays.empty()) {
     out << "delayed heave (RMS [m] / multiple of the delayed limit / share within max(2 cm, 2 %) [%]):\n";
-    for (const auto& limit : r["causal_limit"]["delayed"]) {
-      const double delay = limit["delay_s"].get<double>();
-      out << "  D " << num(limit["delay_s"], "%.0f") << " s, limit " << num(limit["rms_m"], "%.4f") << " m:";
+    for (const double delay : delays) {
+      out << "  D " << num(nlohmann::json(delay), "%.0f") << " s";
+      if (r.contains("causal_limit") && r["causal_limit"].contains("delayed"))
+        for (const auto& limit : r["causal_limit"]["delayed"])
+          if (limit["delay_s"].get<double>() == delay) out << ", limit " << num(limit["rms_m"], "%.4f") << " m";
+      out << ":";
       for (const std::string& name : reported_names()) {
         if (!r.at("filters").contains(name) || !r["filters"][name].contains("delayed")) continue;
         for (const auto& d : r["filters"][name]["delayed"])
