@@ -1,10 +1,13 @@
 // The documentation against the program: every option of every subcommand appears in the
-// README, the figures the README shows exist, and notebooks are committed without outputs.
+// README, the README's console examples print what they show, the figures the README shows
+// exist, and notebooks are committed without outputs.
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <cctype>
+#include <regex>
 #include <set>
+#include <sstream>
 #include <vector>
 
 #include "test_support.h"
@@ -38,6 +41,34 @@ std::vector<std::string> figure_links(const std::string& text) {
     if (end != std::string::npos) out.push_back(text.substr(at + 2, end - at - 2));
   }
   return out;
+}
+
+struct ConsoleExample {
+  std::string args;                 // after "$ build/bin/heavekit "
+  std::vector<std::string> lines;   // what it shows, "..." (elided) left out
+};
+
+// Every ```console block that runs build/bin/heavekit.
+std::vector<ConsoleExample> console_examples(const std::string& text) {
+  std::vector<ConsoleExample> out;
+  const std::string open = "```console\n$ build/bin/heavekit ";
+  for (std::size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
+    const std::size_t end = text.find("```", at + open.size());
+    std::istringstream block(text.substr(at + open.size(), end - at - open.size()));
+    ConsoleExample e;
+    std::getline(block, e.args);
+    for (std::string line; std::getline(block, line);)
+      if (line != "...") e.lines.push_back(line);
+    out.push_back(e);
+  }
+  return out;
+}
+
+// Trailing blanks dropped, and a run's own timing, "(0.851 s)", made neutral.
+std::string normalized(std::string line) {
+  while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+  static const std::regex timing(R"(\([0-9.]+ s\))");
+  return std::regex_replace(line, timing, "(t s)");
 }
 }  // namespace
 
@@ -76,3 +107,25 @@ TEST_CASE("the figures the README shows exist, and notebooks are committed witho
     }
   }
 }
+
+#ifndef HEAVEKIT_SANITIZED  // a simulated hour: seconds here, minutes under the sanitizers
+// Drake's habit: the README's examples are tests. A change that moves what a command prints
+// fails here until the README shows it (its paper-table1 block had kept the table from
+// before the power-on correction: settling times of 704-795 s, now 125-314 s).
+TEST_CASE("the README's console examples print what the README shows") {
+  const auto examples = console_examples(slurp(source + "/README.md"));
+  CHECK(examples.size() >= 4);
+  for (const ConsoleExample& e : examples) {
+    INFO("heavekit " << e.args);
+    const auto r = run_cli(e.args, source);
+    REQUIRE(r.exit_code == 0);
+    std::set<std::string> printed;
+    std::istringstream lines(r.out);
+    for (std::string line; std::getline(lines, line);) printed.insert(normalized(line));
+    for (const std::string& line : e.lines) {
+      INFO(line);
+      CHECK(printed.count(normalized(line)) == 1);
+    }
+  }
+}
+#endif
