@@ -5,7 +5,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <cctype>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -64,11 +63,16 @@ std::vector<ConsoleExample> console_examples(const std::string& text) {
   return out;
 }
 
-// Trailing blanks dropped, and a run's own timing, "(0.851 s)", made neutral.
+// Trailing blanks dropped, and a run's own timing, "(0.851 s)", made neutral. (No
+// std::regex: GCC 12's -Wmaybe-uninitialized fires inside it under the sanitizer build.)
 std::string normalized(std::string line) {
   while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
-  static const std::regex timing(R"(\([0-9.]+ s\))");
-  return std::regex_replace(line, timing, "(t s)");
+  for (std::size_t at = line.find('('); at != std::string::npos; at = line.find('(', at + 1)) {
+    std::size_t end = at + 1;
+    while (end < line.size() && (std::isdigit(static_cast<unsigned char>(line[end])) || line[end] == '.')) ++end;
+    if (end > at + 1 && line.compare(end, 3, " s)") == 0) line.replace(at, end + 3 - at, "(t s)");
+  }
+  return line;
 }
 }  // namespace
 
