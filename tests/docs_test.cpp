@@ -4,7 +4,10 @@
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -74,6 +77,43 @@ std::string normalized(std::string line) {
   }
   return line;
 }
+
+std::vector<std::string> tokens(const std::string& line) {
+  std::vector<std::string> out;
+  std::string token;
+  for (const char c : line + " ") {
+    if (std::isspace(static_cast<unsigned char>(c)) || std::string("/;,={}:\"()[]").find(c) != std::string::npos) {
+      if (!token.empty()) out.push_back(token);
+      token.clear();
+    } else {
+      token += c;
+    }
+  }
+  return out;
+}
+
+// A shown line against a printed one: the same words, and each number within rounding of
+// another machine's libm (2 units of its last digit, or 2 %), so that a stale example
+// fails and a last-bit difference does not.
+bool same_within_rounding(const std::string& shown, const std::string& printed) {
+  const std::vector<std::string> a = tokens(normalized(shown)), b = tokens(normalized(printed));
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    char* end_a = nullptr;
+    char* end_b = nullptr;
+    const double x = std::strtod(a[i].c_str(), &end_a), y = std::strtod(b[i].c_str(), &end_b);
+    if (*end_a != '\0' || *end_b != '\0' || a[i].empty()) {
+      if (a[i] != b[i]) return false;
+      continue;
+    }
+    const std::size_t dot = a[i].find('.');
+    const std::size_t exponent = a[i].find_first_of("eE");
+    const int decimals = dot == std::string::npos ? 0 : int((exponent == std::string::npos ? a[i].size() : exponent) - dot - 1);
+    const double unit = exponent == std::string::npos ? std::pow(10.0, -decimals) : 0.0;
+    if (!(std::fabs(x - y) <= std::max(2.0 * unit, 0.02 * std::fabs(x)))) return false;
+  }
+  return true;
+}
 }  // namespace
 
 TEST_CASE("every long option of every subcommand's --help is in the README") {
@@ -117,18 +157,21 @@ TEST_CASE("the figures the README shows exist, and notebooks are committed witho
 // fails here until the README shows it (its paper-table1 block had kept the table from
 // before the power-on correction: settling times of 704-795 s, now 125-314 s).
 TEST_CASE("the README's console examples print what the README shows") {
+  CHECK(same_within_rounding("pole_zero  215  0.0622 1.494/0.416/3221; (0.851 s)", "pole_zero 215 0.0623 1.494/0.416/3221; (1.2 s)"));
+  CHECK_FALSE(same_within_rounding("pole_zero 704 0.0648", "pole_zero 215 0.0622"));
+  CHECK_FALSE(same_within_rounding("pole_zero 0.0622", "zero_displacement 0.0622"));
   const auto examples = console_examples(slurp(source + "/README.md"));
   CHECK(examples.size() >= 4);
   for (const ConsoleExample& e : examples) {
     INFO("heavekit " << e.args);
     const auto r = run_cli(e.args, source);
     REQUIRE(r.exit_code == 0);
-    std::set<std::string> printed;
+    std::vector<std::string> printed;
     std::istringstream lines(r.out);
-    for (std::string line; std::getline(lines, line);) printed.insert(normalized(line));
+    for (std::string line; std::getline(lines, line);) printed.push_back(line);
     for (const std::string& line : e.lines) {
       INFO(line);
-      CHECK(printed.count(normalized(line)) == 1);
+      CHECK(std::any_of(printed.begin(), printed.end(), [&](const std::string& p) { return same_within_rounding(line, p); }));
     }
   }
 }
