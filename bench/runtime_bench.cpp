@@ -141,6 +141,22 @@ BENCHMARK(BM_AdaptiveHeaveFilterStep)->Iterations(3200000);
 }  // namespace
 
 namespace {
+// One design of the families' small-step watch (small_step_watch.h): the JONSWAP model at
+// (ωp, Ap) sampled, its Riccati solve and its step signature (1600 filter steps), all in
+// double; it runs on the sample that brings a sea state moved by 10 %.
+void BM_SmallStepWatchDesign(benchmark::State& state) {
+  using namespace heavekit::runtime;
+  SmallStepWatch<double> watch;
+  watch.configure(SmallStepWatchOptions{}, 100.0, 1e-6);
+  for (auto _ : state) {
+    watch.stop();
+    benchmark::DoNotOptimize(watch.follow(0.57, 1.4, 0.0));
+  }
+}
+BENCHMARK(BM_SmallStepWatchDesign)->Unit(benchmark::kMicrosecond);
+}  // namespace
+
+namespace {
 // The same with the higher-order family (its table attached), on the same input.
 void BM_AdaptiveHigherOrderStep(benchmark::State& state) {
   using namespace heavekit::runtime;

@@ -106,6 +106,9 @@ TEST_CASE("transients scenario: pole-zero and the higher order in spec within mi
   o.higher_order = true;
   o.sigma2_m2_s3 = s.imu.sigma2_m2_s3;
   const auto corrected = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+  o.small_step_watch = false;
+  const auto without_watch = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+  o.small_step_watch = true;
   o.power_on_estimate = false;
   const auto correction_alone = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
   o.transient_correction = false;
@@ -134,8 +137,20 @@ TEST_CASE("transients scenario: pole-zero and the higher order in spec within mi
     CHECK(step < 0.05 * step_before);
     CHECK(after_step < 0.15);
     CHECK(settled < 1.03 * settled_before);
-    CHECK(corrected[i].bias_steps_detected == 1);
+    CHECK(corrected[i].bias_steps_detected == 2);
     CHECK(uncorrected[i].bias_steps_detected == 0);
+    // The −0.01 m/s² (1 mg) step at 1900 s: under this sea only the innovations show it
+    // (small_step_watch.h), 13.3 s after it. Peak 0.66 and 0.58 m, 0.17 and 0.15 m over
+    // the minute after; without the watch 1.65 and 0.86 m, 1.10 and 0.51 m (measured).
+    const double small = peak(now, truth, 1900, 1960, rate), small_before = peak(without_watch[i].heave_m, truth, 1900, 1960, rate);
+    const double small_minute = rms(now, truth, 1900, 1960, rate), small_minute_before = rms(without_watch[i].heave_m, truth, 1900, 1960, rate);
+    WARN(corrected[i].name() << ": -0.01 step peak " << small << " m (without the watch " << small_before << "), the minute after "
+                             << small_minute << " m (" << small_minute_before << ")");
+    CHECK(small < 0.75);
+    CHECK(small < 0.8 * small_before);
+    CHECK(small_minute < 0.5 * small_minute_before);
+    CHECK(without_watch[i].bias_steps_detected == 1);
+    CHECK(std::fabs(corrected[i].last_bias_step_m_s2 + 0.01) < 0.003);
   }
 }
 
@@ -191,6 +206,39 @@ TEST_CASE("changing seas: followed from the newest half window; a calm sea growi
     CHECK(run.bias_steps_detected == 0);
   }
 }
+// A slow ramp in bias (a sensor warming up): 0.01 m/s² over 1000 s on the transients sea,
+// after it has settled. Neither detector may read it as a run of steps that costs more than the
+// ramp itself: the acceleration's cubics fit a ramp exactly, and the watch's Kalman filter
+// follows it in its bias state (qb) or, where it lags by enough, finds it as a small step,
+// which is then a real correction of the bias (measured: none found; the peak error over the
+// ramp equals the run without the watch to the bit).
+TEST_CASE("a slow ramp in bias: no run of false steps, no error the ramp alone would not leave") {
+  const codegen::LoadedDesignTables tables = codegen::load_design_tables(
+      std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
+  sim::Scenario s = sim::scenario("transients");
+  s.imu.bias_steps.clear();
+  REQUIRE(s.validate().empty());
+  const sim::Trial trial = sim::run_trial(s);
+  std::vector<double> a = trial.accelerometer_m_s2;
+  const double rate = s.sample_rate_hz;
+  for (std::size_t k = std::size_t(1000 * rate); k < a.size(); ++k) a[k] += 0.01 * std::min(1.0, (double(k) / rate - 1000.0) / 1000.0);
+  sim::RunOptions o;
+  o.families = {Family::pole_zero};
+  o.higher_order = true;
+  o.sigma2_m2_s3 = s.imu.sigma2_m2_s3;
+  const auto runs = sim::run_filters(tables.view(), a, rate, o);
+  o.small_step_watch = false;
+  const auto without = sim::run_filters(tables.view(), a, rate, o);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const double over = peak(runs[i].heave_m, trial.truth.heave_m, 1000, 2400, rate);
+    const double over_without = peak(without[i].heave_m, trial.truth.heave_m, 1000, 2400, rate);
+    WARN("bias ramp, " << runs[i].name() << ": " << runs[i].bias_steps_detected << " steps found, peak error over 1000-2400 s " << over
+                       << " m (without the watch " << over_without << " m)");
+    CHECK(runs[i].bias_steps_detected <= 2);
+    CHECK(over < 1.1 * over_without + 0.02);
+  }
+}
+
 // heave_settling on the runtime's evidence (issue 16, item 4). The higher order warms every
 // start-up design up in the shadow; the bit now holds through such a warm-up only while the
 // shadow's heave is more than ¾ of the spec max(5 cm, 5 % Ap) from the output's

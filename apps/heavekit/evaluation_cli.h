@@ -24,6 +24,7 @@ struct EvaluationCli {
   bool json = false;
   bool no_transient_correction = false;
   bool no_change_following = false;  // --no-change-following: the estimator's full windows only
+  bool no_small_step_watch = false;  // --no-small-step-watch: the acceleration-alone bias-step detector only
   std::string delays;       // --delay: comma-separated seconds, empty: none
   bool offline = false;     // --offline: score and write the offline smoother too
   std::string series_path;  // time series CSV, empty: none

@@ -104,6 +104,7 @@ void record(Filter& filter, const std::vector<double>& a, double rate, const Run
   }
   r.rejected_samples = filter.rejected_samples();
   r.bias_steps_detected = filter.bias_steps_detected();
+  r.last_bias_step_m_s2 = double(filter.last_bias_step_m_s2());
   r.sea_changes_followed = filter.sea_state_estimator().changes_followed();
 }
 
@@ -132,6 +133,8 @@ FilterRun run_one(const runtime::DesignTableView& table, const std::vector<doubl
   ao.settling_cycles = o.settling_cycles;
   ao.transients.enabled = ao.bias_steps.enabled = o.transient_correction;
   ao.power_on_estimate = o.power_on_estimate;
+  ao.small_steps.enabled = o.transient_correction && o.small_step_watch;
+  ao.small_steps.bias_walk_m2_s5 = std::max(o.bias_walk_m2_s5, ao.small_steps.bias_walk_m2_s5);  // the sensor's walk, as the observer's
   if (!o.follow_sea_changes) ao.sea.recent_fraction = 0.0;
   auto filter = std::make_unique<runtime::AdaptiveHeaveFilter<double, N>>(table, ao);
   FilterRun r;

@@ -26,6 +26,7 @@ struct RunOptions {
   bool transient_correction = true;     // the runtime's power-on and bias-step corrections (false: as before them)
   bool power_on_estimate = true;        // with them, the power-on estimate's blend (runtime/power_on_estimate.h)
   bool follow_sea_changes = true;       // the sea-state estimator's recent-window test (SeaStateOptions::recent_fraction)
+  bool small_step_watch = true;         // with the corrections, the families' test for small bias steps (runtime/small_step_watch.h)
   std::vector<double> delays_s;         // delayed outputs to run beside each filter (runtime/delayed_heave.h), 1–600 s
   // The observer's re-designs: < 0 within the sample (the default); ≥ 0 in the background
   // (ObserverOptions::background_design), each taking over this long after step() asked for
@@ -58,6 +59,7 @@ struct FilterRun {
   std::vector<float> omega_p_rad_s, amplitude_m, omega_c_rad_s;  // estimates and design per sample
   std::size_t rejected_samples = 0;
   std::size_t bias_steps_detected = 0;
+  double last_bias_step_m_s2 = 0.0;      // the size of the last one detected
   std::size_t sea_changes_followed = 0;  // changes the sea-state estimator declared and followed
   std::vector<DelayedRun> delayed;
 };

@@ -104,6 +104,7 @@ void heavekit_default_options(heavekit_options* o) {
   o->transients = 1;
   o->power_on_estimate = 1;
   o->follow_sea_changes = 1;
+  o->small_step_watch = 0;
   o->delay_s = Real(0);
   o->delayed_design_units_per_step = 1;
   o->estimator_stages_per_sample = 1;
@@ -146,6 +147,7 @@ heavekit_result heavekit_init_checked(heavekit_filter* filter, const heavekit_op
   a.power_on_estimate = o->power_on_estimate != 0;
   a.sea.update_stages_per_sample = o->estimator_stages_per_sample;
   if (!o->follow_sea_changes) a.sea.recent_fraction = Real(0);
+  a.small_steps.enabled = a.transients.enabled && o->small_step_watch != 0;
   DelayedOptions<Real> d;
   if (o->delay_s > Real(0)) d.delay_s = o->delay_s;
   d.design_units_per_step = o->delayed_design_units_per_step;

@@ -49,14 +49,15 @@ typedef float heavekit_real;
 /* An upper bound of the C++ objects' size in bytes, R the bytes of a real (static_assert-ed
  * by the implementation; a test holds it within 15 % of the size on the host): the filter
  * and its estimator, 6.5 N reals and some state; its power-on estimate, 10.3 kB in double
- * whatever R; the delayed output's ring, kernels and design buffers, about 4000 reals, 6 kB
- * of indices and (R + 1) bytes per lag sample. */
+ * whatever R; its small-step watch, 1.9 kB in double and 240 reals; the delayed output's
+ * ring, kernels and design buffers, about 4000 reals, 6 kB of indices and (R + 1) bytes per
+ * lag sample. */
 #define HEAVEKIT_FILTER_BYTES                                                                  \
   (HEAVEKIT_C_REAL_BYTES * (7 * HEAVEKIT_C_FFT_SIZE + 1024) +                                 \
    (HEAVEKIT_C_DELAY_SAMPLES                                                                  \
         ? (HEAVEKIT_C_REAL_BYTES + 1) * HEAVEKIT_C_DELAY_SAMPLES + 4000 * HEAVEKIT_C_REAL_BYTES + 6400 \
         : 0) +                                                                                 \
-   10304 + 512)
+   10304 + 1920 + 240 * HEAVEKIT_C_REAL_BYTES + 512)
 
 typedef struct heavekit_filter {
   union {
@@ -103,6 +104,15 @@ typedef struct heavekit_options {
    * a sea that changed within minutes, and follows it (SeaStateOptions::recent_fraction; a
    * second FFT every 32 s). 0: the full window's own test alone. */
   int follow_sea_changes;
+  /* 0 (the default here; the C++ default is on): bias steps too small for the acceleration
+   * alone (1 mg under Hs 4 m) are left to the drift monitor. 1: with the transient
+   * corrections, they are found in the innovations of a Kalman filter on the estimated sea's
+   * model (small_step_watch.h; the 1 mg step's peak 1.65 -> 0.66 m for pole-zero on the
+   * transients record). Its filter is 13 states at 20 Hz, but its design, a Riccati solve in
+   * software double, runs within the sample that brings a sea state moved by 10 %, and
+   * needs more than the 24 kB of stack the filter families' firmware builds link (it
+   * overflowed them, measured): turn it on where the stack and that sample's time allow. */
+  int small_step_watch;
 } heavekit_options;
 
 typedef struct heavekit_output {

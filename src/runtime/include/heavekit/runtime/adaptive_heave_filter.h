@@ -24,6 +24,7 @@
 #include "heavekit/runtime/power_on_estimate.h"
 #include "heavekit/runtime/sample_screen.h"
 #include "heavekit/runtime/sea_state_estimator.h"
+#include "heavekit/runtime/small_step_watch.h"
 #include "heavekit/runtime/transient_correction.h"
 
 namespace heavekit::runtime {
@@ -106,6 +107,10 @@ struct AdaptiveOptions {
   // Power-on and bias steps (transient_correction.h, bias_step_detector.h).
   TransientOptions<T> transients;
   BiasStepOptions<T> bias_steps;
+  // Steps too small for bias_steps under a sea (1 mg under Hs 4 m), found in the innovations
+  // of a Kalman filter on the estimated sea's JONSWAP model (small_step_watch.h); from the
+  // first sea estimate once the power-on fit is firm.
+  SmallStepWatchOptions small_steps;
   T bias_step_firm_s = T(20);     // heave_bias_step stays at least this long after a detection
   // The output from power-on blends from a Kalman estimate on the default sea's model
   // (power_on_estimate.h) to the family's own, by their variances: the family's is its
@@ -163,6 +168,9 @@ class AdaptiveHeaveFilter {
     bias_step_open_ = bias_step_episode_ = false;
     corrector_.configure(o_.transients, o_.sample_rate_hz);
     detector_.configure(o_.bias_steps, o_.sample_rate_hz, o_.sigma2);
+    SmallStepWatchOptions watch = o_.small_steps;
+    watch.enabled = watch.enabled && o_.transients.enabled;  // its steps are the corrector's to remove
+    watch_.configure(watch, double(o_.sample_rate_hz), double(o_.sigma2));
     redesign(o_.sea.default_omega_p_rad_s, o_.sea.default_amplitude_m);
     take_over_ms_m2_ = spec_m() * spec_m();  // no evidence yet: as if a take-over moved the output by the spec
   }
@@ -185,19 +193,50 @@ class AdaptiveHeaveFilter {
       status |= heave_sample_rejected;
       if (consecutive_ > o_.gap_limit_samples) status |= heave_gap;
       detector_.restart_window();
+      watch_.add(u, false);
     } else {
       u_filter = u - corrector_.input_offset();
       last_good_u_ = u_filter;
       if (consecutive_ >= o_.recovery_min_samples) recovery_left_ = o_.recovery_cycles / design_.omega_c_rad_s * o_.sample_rate_hz;
       consecutive_ = 0;
       const BiasStepDetection<T> step = detector_.add(u);
-      if (step.detected) start_bias_step(step);
+      BiasStepDetection<T> small = watch_.add(u, true);
+      if (step.detected) {
+        watch_.take_step(step.size_m_s2, step.samples_since_step);
+        start_bias_step(step, T(1.5) / o_.bias_steps.block_rate_hz);
+      } else if (small.detected) {
+        // A step the acceleration alone could see is left to it: it times a large step to a
+        // block, the innovations only to a second or so.
+        if (std::fabs(small.size_m_s2) >= detector_.last_threshold_m_s2()) {
+          watch_.restart();
+        } else if (corrector_.active() && (small.samples_since_step / o_.sample_rate_hz > corrector_.elapsed_s() - small_step_same_s ||
+                                           (bias_step_episode_ && corrector_.elapsed_s() < small_step_young_episode_s))) {
+          // The step that opened the correction running, or before it, or any within
+          // small_step_young_episode_s of a step's correction: what is left of that step is
+          // its fit's to refine (taken again as a new step, a 0.1 m/s² step's 6 mm residual
+          // was corrected twice, 2 m; on a 20 s sea a 0.02 m/s² step's residual read as
+          // −0.025 then +0.075 m/s², 7 m, measured). The watch takes it as known.
+          watch_.take_step(small.size_m_s2, small.samples_since_step);
+        } else {
+          watch_.take_step(small.size_m_s2, small.samples_since_step);
+          detector_.restart_window();  // the step is in its window too
+          // Found where it first crosses the threshold, its size reads large (the noise that
+          // carried it over is in it: −0.0186 for a −0.01 m/s² step under σn² 1e-4,
+          // measured): one σ is taken off, and it is uncertain by half itself at least (it
+          // once read 2.2× the truth, innovation_step_test.h). The corrector refines it.
+          const T shrink = std::fmin(small.size_sd_m_s2, T(0.5) * std::fabs(small.size_m_s2));
+          small.size_sd_m_s2 = std::fmax(small.size_sd_m_s2, T(0.5) * std::fabs(small.size_m_s2));
+          small.size_m_s2 -= std::copysign(shrink, small.size_m_s2);
+          start_bias_step(small, small_step_time_sd_s);
+        }
+      }
     }
     if (recovery_left_ > T(0)) {
       recovery_left_ -= T(1);
       status |= heave_recovering;
     }
-    if (estimator_.add(u) && o_.adapt) {
+    const bool estimator_updated = estimator_.add(u);
+    if (estimator_updated && o_.adapt) {
       // A calm sea holds ωp but is designed for the calm threshold: the held amplitude
       // would keep a cutoff tuned to a sea that has gone, and let noise dominate.
       T amplitude = estimator_.amplitude_m();
@@ -205,6 +244,7 @@ class AdaptiveHeaveFilter {
       if (moved(estimator_.omega_p_rad_s(), amplitude)) redesign(estimator_.omega_p_rad_s(), amplitude);
       estimator_settling_ = (estimator_.status() & sea_state_settling) != 0;
     }
+    if (estimator_updated && !power_on_unfirm()) watch_.follow(double(estimator_.omega_p_rad_s()), double(estimator_.amplitude_m()), corrector_.bias_m_s2());
     filter_.step(coefficients_, u_filter);
     corrector_.after_step(coefficients_, filter_, designed_amplitude_ * designed_amplitude_ / T(2), designed_omega_p_);
     HeaveOutput<T> out = filter_.output();
@@ -329,17 +369,29 @@ class AdaptiveHeaveFilter {
     bias_step_episode_ = false;
   }
 
-  // A detected step Δb, τ ago: undoing it is −Δb from now on plus the box of Δb over the
-  // last τ, whose moments about now are Δb τ, Δb τ²/2, Δb τ³/6 (transient_correction.h).
-  void start_bias_step(const BiasStepDetection<T>& d) noexcept {
+  // A detected step Δb, τ ago. The filter is linear: what the step has done to it so far is
+  // Δb times its own state τ after a unit step from rest, subtracted here exactly (τ filter
+  // steps on a copy); from now on the corrector removes Δb from the input and fits what the
+  // estimate of Δb and τ missed (transient_correction.h), with priors from their 1σ: the
+  // box of Δb over the last τ has moments about now Δb τ, Δb τ²/2, Δb τ³/6. (Folded through
+  // those moments instead, a 1 mg step found 11.5 s late swung the output by 1.4 m within
+  // 1.5 s: an 11.5-s box is no δ at ωp; and a 0.1 m/s² step found within 1 s peaked at
+  // 0.20 m, not 0.17 m, measured.) time_sd_s: 1σ of the step's time.
+  void start_bias_step(const BiasStepDetection<T>& d, T time_sd_s) noexcept {
     estimator_.note_bias_step();
     ++bias_steps_detected_;
     last_bias_step_m_s2_ = d.size_m_s2;
     last_bias_step_sample_ = T(samples_since_start_) - d.samples_since_step;
     const T tau = d.samples_since_step / o_.sample_rate_hz, db = d.size_m_s2;
-    const T dt = T(1.5) / o_.bias_steps.block_rate_hz;  // 1σ of the step's time
+    const T dt = time_sd_s;
     const T sb = d.size_sd_m_s2;
-    const T mean[TransientCorrector<T>::K] = {db, db * tau, db * tau * tau / T(2), db * tau * tau * tau / T(6)};
+    if (o_.transients.enabled) {  // else no corrector removes Δb from the input after
+      DiscreteHeaveFilter<T> unit;
+      const std::size_t past = std::size_t(std::lround(double(d.samples_since_step)));
+      for (std::size_t i = 0; i < past && i < max_exact_past_samples; ++i) unit.step(coefficients_, T(1));
+      filter_.add_scaled(unit, -db);
+    }
+    const T mean[TransientCorrector<T>::K] = {db, T(0), T(0), T(0)};
     const T sd[TransientCorrector<T>::K] = {sb, sb * tau + std::fabs(db) * dt, sb * tau * tau / T(2) + std::fabs(db) * tau * dt,
                                             sb * tau * tau * tau / T(6) + std::fabs(db) * tau * tau * dt / T(2)};
     if (shadow_left_ > T(0)) {  // the warm-up restarts after the correction, on the corrected filter
@@ -354,6 +406,14 @@ class AdaptiveHeaveFilter {
   }
 
   bool bias_step_correcting() const noexcept { return corrector_.active() && bias_step_episode_; }
+  // The power-on fit still beyond its firm limit: its bias is not yet an answer.
+  bool power_on_unfirm() const noexcept {
+    return !bias_step_episode_ && corrector_.active() && corrector_.correction_sd_m() > firm_limit_m();
+  }
+  static constexpr std::size_t max_exact_past_samples = 1u << 14;
+  static constexpr T small_step_time_sd_s = T(1);
+  static constexpr T small_step_same_s = T(3);            // a step found this near an episode's start is its own
+  static constexpr T small_step_young_episode_s = T(40);  // and any found this soon after a step's
 
   // heave_settling. With the transient correction, on the runtime's own evidence: a sea
   // state estimated (not the defaults) or a calm sea seen, the power-on fit firm (its 1σ in the output below a
@@ -518,6 +578,7 @@ class AdaptiveHeaveFilter {
   PowerOnEstimate power_on_;
   std::size_t power_on_small_ = 0;
   BiasStepDetector<T> detector_;
+  SmallStepWatch<T> watch_;
   std::size_t bias_steps_detected_ = 0;
   T bias_step_left_ = T(0), last_bias_step_m_s2_ = T(0), last_bias_step_sample_ = T(0);  // samples
   bool bias_step_open_ = false, bias_step_episode_ = false;  // the episode running is a bias step's
