@@ -211,7 +211,7 @@ TEST_CASE("changing seas: followed from the newest half window; a calm sea growi
 // ramp itself: the acceleration's cubics fit a ramp exactly, and the watch's Kalman filter
 // follows it in its bias state (qb) or, where it lags by enough, finds it as a small step,
 // which is then a real correction of the bias (measured: none found; the peak error over the
-// ramp equals the run without the watch to the bit).
+// ramp equals the run's without the watch).
 TEST_CASE("a slow ramp in bias: no run of false steps, no error the ramp alone would not leave") {
   const codegen::LoadedDesignTables tables = codegen::load_design_tables(
       std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
