@@ -209,25 +209,26 @@ class AdaptiveHeaveFilter {
         // block, the innovations only to a second or so.
         if (std::fabs(small.size_m_s2) >= detector_.last_threshold_m_s2()) {
           watch_.restart();
-        } else if (corrector_.active() && (small.samples_since_step / o_.sample_rate_hz > corrector_.elapsed_s() - small_step_same_s ||
-                                           (bias_step_episode_ && corrector_.elapsed_s() < small_step_young_episode_s))) {
+        } else {
+          watch_.take_step(small.size_m_s2, small.samples_since_step);
           // The step that opened the correction running, or before it, or any within
           // small_step_young_episode_s of a step's correction: what is left of that step is
           // its fit's to refine (taken again as a new step, a 0.1 m/s² step's 6 mm residual
           // was corrected twice, 2 m; on a 20 s sea a 0.02 m/s² step's residual read as
-          // −0.025 then +0.075 m/s², 7 m, measured). The watch takes it as known.
-          watch_.take_step(small.size_m_s2, small.samples_since_step);
-        } else {
-          watch_.take_step(small.size_m_s2, small.samples_since_step);
-          detector_.restart_window();  // the step is in its window too
-          // Found where it first crosses the threshold, its size reads large (the noise that
-          // carried it over is in it: −0.0186 for a −0.01 m/s² step under σn² 1e-4,
-          // measured): one σ is taken off, and it is uncertain by half itself at least (it
-          // once read 2.2× the truth, innovation_step_test.h). The corrector refines it.
-          const T shrink = std::fmin(small.size_sd_m_s2, T(0.5) * std::fabs(small.size_m_s2));
-          small.size_sd_m_s2 = std::fmax(small.size_sd_m_s2, T(0.5) * std::fabs(small.size_m_s2));
-          small.size_m_s2 -= std::copysign(shrink, small.size_m_s2);
-          start_bias_step(small, small_step_time_sd_s);
+          // −0.025 then +0.075 m/s², 7 m, measured). The watch alone takes it as known.
+          const bool refining = corrector_.active() && (small.samples_since_step / o_.sample_rate_hz > corrector_.elapsed_s() - small_step_same_s ||
+                                                        (bias_step_episode_ && corrector_.elapsed_s() < small_step_young_episode_s));
+          if (!refining) {
+            detector_.restart_window();  // the step is in its window too
+            // Found where it first crosses the threshold, its size reads large (the noise that
+            // carried it over is in it: −0.0186 for a −0.01 m/s² step under σn² 1e-4,
+            // measured): one σ is taken off, and it is uncertain by half itself at least (it
+            // once read 2.2× the truth, innovation_step_test.h). The corrector refines it.
+            const T shrink = std::fmin(small.size_sd_m_s2, T(0.5) * std::fabs(small.size_m_s2));
+            small.size_sd_m_s2 = std::fmax(small.size_sd_m_s2, T(0.5) * std::fabs(small.size_m_s2));
+            small.size_m_s2 -= std::copysign(shrink, small.size_m_s2);
+            start_bias_step(small, small_step_time_sd_s);
+          }
         }
       }
     }
@@ -423,8 +424,7 @@ class AdaptiveHeaveFilter {
   bool settling(unsigned sea) const noexcept {
     if (!o_.transients.enabled) return (sea & sea_state_settling) || T(samples_since_start_) < settling_samples_;
     if (estimator_.estimates() == 0 && !(sea & sea_state_calm)) return true;  // a calm sea is an answer too
-    if (!bias_step_episode_ && corrector_.active() &&
-        (corrector_.correction_sd_m() > firm_limit_m() || corrector_.elapsed_s() < T(4) * T(pi) / designed_omega_p_))
+    if (power_on_unfirm() || (!bias_step_episode_ && corrector_.active() && corrector_.elapsed_s() < T(4) * T(pi) / designed_omega_p_))
       return true;
     // A start-up design warming up (the higher order's) whose take-over would move the output
     // (settling_take_over_fraction): on the first full spectrum it left 0.1 m for a minute on
