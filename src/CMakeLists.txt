@@ -43,6 +43,7 @@ add_library(heavekit_design STATIC
   sim/evaluation.cpp
   sim/report.cpp
   sim/offline.cpp
+  sim/realized_limit.cpp
   sim/record.cpp
   sim/noise_estimate.cpp
   sim/welch.cpp

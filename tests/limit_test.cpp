@@ -3,9 +3,17 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include <memory>
+#include <numeric>
+#include <stdexcept>
+
+#include "heavekit/runtime/heave_observer.h"
 #include "limit/from_start.h"
 #include "limit/wiener.h"
 #include "sea/spectra.h"
+#include "sim/events.h"
+#include "sim/realized_limit.h"
+#include "sim/scenario.h"
 #include "test_support.h"
 
 using namespace heavekit;
@@ -226,3 +234,84 @@ TEST_CASE("from power-on: the Kalman yardstick settles on the fitted sea's causa
   CHECK_THAT(o.validate(), Catch::Contains("bias_prior_m_s2"));
 }
 #endif
+
+namespace {
+double mean_of(const std::vector<double>& x) { return std::accumulate(x.begin(), x.end(), 0.0) / double(x.size()); }
+double sd_of(const std::vector<double>& x) {
+  const double m = mean_of(x);
+  double s = 0.0;
+  for (double v : x) s += (v - m) * (v - m);
+  return std::sqrt(s / double(x.size()));
+}
+}  // namespace
+
+TEST_CASE("the limit realized on a record: the limit on average over seeds, beaten by no filter, and a filter's multiple of it steadier than of the expectation") {
+  // Measured on constant-bias, seeds 1–12 (sim/realized_limit.h): the FIR realized / expected
+  // 1.016 ± 0.060; the observer 1.207 ± 0.059 × the limit, 1.17 ± 0.02 × the limit realized.
+#ifdef HEAVEKIT_SANITIZED
+  const int seeds = 2;
+#else
+  const int seeds = 6;
+#endif
+  std::vector<double> luck, over_limit, over_realized;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    sim::Scenario scenario = sim::scenario("constant-bias");
+    scenario.seed = std::uint64_t(seed);
+    const sim::Trial trial = sim::run_trial(scenario);
+    runtime::ObserverOptions<double> o;
+    o.sigma2 = scenario.imu.sigma2_m2_s3;
+    auto observer = std::make_unique<runtime::HeaveObserver<double>>(o);
+    std::vector<double> heave(trial.accelerometer_m_s2.size()), motion(heave.size());
+    for (std::size_t k = 0; k < heave.size(); ++k) {
+      heave[k] = observer->step(trial.accelerometer_m_s2[k]).heave_m;
+      motion[k] = trial.accelerometer_m_s2[k] - o.gravity_m_s2;
+    }
+    const sim::Window window = sim::fixed_window(sim::events_of(scenario), scenario.duration_s);
+    const double observer_m = sim::rms_over(heave, trial.truth.heave_m, scenario.sample_rate_hz, window, false);
+    const limit::LimitOptions lo = sim::limit_options(scenario);
+    const sim::RealizedLimit r = sim::realized_limit(lo, motion, trial.truth.heave_m, scenario.sample_rate_hz, window.begin_s, window.end_s);
+    INFO("seed " << seed << ": FIR " << r.rms_m << " m realized, " << r.expected_rms_m << " m expected; observer " << observer_m << " m");
+    CHECK(r.rate_hz == 20.0);
+    CHECK(r.begin_s == window.begin_s);
+    // The FIR (250 s) within 3 % of the limit on its own grid (1.6 %), and never below it.
+    CHECK(r.expected_rms_m >= r.limit_rms_m);
+    CHECK(r.expected_rms_m < 1.03 * r.limit_rms_m);
+    // The optimum beats the best runtime family on the same waves: a block's misalignment by
+    // one sample (10 ms) would cost it 1.3 cm here, against the observer's margin of 0.3 cm.
+    CHECK(r.realized_limit_m() < observer_m);
+    luck.push_back(r.rms_m / r.expected_rms_m);
+    over_limit.push_back(observer_m / r.limit_rms_m);
+    over_realized.push_back(observer_m / r.realized_limit_m());
+  }
+  WARN("realized / expected " << mean_of(luck) << " ± " << sd_of(luck) << "; observer over the limit " << mean_of(over_limit) << " ± "
+                              << sd_of(over_limit) << ", over the realized " << mean_of(over_realized) << " ± " << sd_of(over_realized));
+  for (double x : luck) CHECK((x > 0.85 && x < 1.2));
+#ifndef HEAVEKIT_SANITIZED
+  CHECK(std::abs(mean_of(luck) - 1.0) < 0.06);            // 1.021 over seeds 1–6
+  CHECK(sd_of(over_realized) < 0.6 * sd_of(over_limit));  // 0.025 against 0.065
+#endif
+}
+
+TEST_CASE("the limit realized: bad input names the field and the value") {
+  const sim::Scenario scenario = sim::scenario("constant-bias");
+  const limit::LimitOptions lo = sim::limit_options(scenario);
+  const std::vector<double> a(1000, 0.0), short_heave(999, 0.0);
+  auto message = [&](auto call) {
+    try {
+      call();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK_THAT(message([&] { sim::realized_limit(lo, a, short_heave, 100.0, 0.0, 10.0); }),
+             Catch::Contains("heave_m") && Catch::Contains("999"));
+  sim::RealizedLimitOptions bad;
+  bad.rate_hz = 0.5;
+  CHECK_THAT(message([&] { sim::realized_limit(lo, a, a, 100.0, 0.0, 10.0, bad); }), Catch::Contains("rate_hz") && Catch::Contains("0.5"));
+  bad = {};
+  bad.taps = 10;
+  CHECK_THAT(message([&] { sim::realized_limit(lo, a, a, 100.0, 0.0, 10.0, bad); }), Catch::Contains("taps") && Catch::Contains("10"));
+  // Too short for the FIR's history: nothing scored, said as NaN, not a number made up.
+  CHECK(std::isnan(sim::realized_limit(lo, a, a, 100.0, 0.0, 10.0).rms_m));
+}

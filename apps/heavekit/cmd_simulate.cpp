@@ -176,6 +176,10 @@ Command add_simulate_command(CLI::App& root) {
     if (!o->no_limit) {
       // Scores against the best causal linear estimator for this sea and sensor (limit/wiener.h).
       add_causal_limit(report, sim::limit_options(s), s.changes.empty() ? "the scenario's sea" : "the sea after the last change");
+      // And what the optimum did on these waves: the limit's FIR on this record.
+      std::vector<double> motion(trial.accelerometer_m_s2.size());
+      for (std::size_t k = 0; k < motion.size(); ++k) motion[k] = trial.accelerometer_m_s2[k] - options.gravity_m_s2;
+      add_realized_limit(report, sim::limit_options(s), motion, trial.truth.heave_m, s.sample_rate_hz);
     }
     report["run"]["synthesis_s"] = synthesis_s;
     report["run"]["filters_s"] = filters_s;

@@ -12,6 +12,7 @@
 #include "sea/spectra.h"
 #include "io/atomic_file.h"
 #include "sim/offline.h"
+#include "sim/realized_limit.h"
 #include "sim/report.h"
 
 namespace heavekit::cli {
@@ -196,6 +197,36 @@ void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const
             d["fixed_window_over_delayed_limit"] = d["rms_fixed_window_m"].get<double>() / limit;
         }
     }
+  }
+}
+
+void add_realized_limit(nlohmann::json& report, const limit::LimitOptions& options, const std::vector<double>& motion,
+                        const std::vector<double>& heave, double rate) {
+  if (!report.contains("causal_limit") || report["causal_limit"]["check"].value("status", "") == "failed" ||
+      !report.contains("fixed_window_s"))
+    return;
+  const double limit = report["causal_limit"]["causal_rms_m"].get<double>();
+  const sim::RealizedLimit r =
+      sim::realized_limit(options, motion, heave, rate, report["fixed_window_s"][0].get<double>(), report["fixed_window_s"][1].get<double>());
+  auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+  const double realized = r.realized_limit_m();
+  report["causal_limit"]["realized"] = {
+      {"rms_fixed_window_m", number(realized)},
+      {"fir_rms_fixed_window_m", number(r.rms_m)},
+      {"fir_expected_rms_m", r.expected_rms_m},
+      {"fir_grid_limit_rms_m", r.limit_rms_m},
+      {"realized_over_expected", number(r.rms_m / r.expected_rms_m)},
+      {"scored_s", {r.begin_s, r.end_s}},
+      {"fir_rate_hz", r.rate_hz},
+      {"fir_taps", r.taps},
+      {"method", "the limit's causal FIR Wiener filter (bias constrained) on block means of the record's acceleration, "
+                 "scored against the true heave at the block centres, times the limit over the FIR's expected error "
+                 "(sim/realized_limit.h)"}};
+  for (auto& [name, f] : report["filters"].items()) {
+    (void)name;
+    if (!f["rms_fixed_window_m"].is_number()) continue;
+    f["fixed_window_over_causal_limit"] = f["rms_fixed_window_m"].get<double>() / limit;
+    if (std::isfinite(realized) && realized > 0.0) f["fixed_window_over_realized_limit"] = f["rms_fixed_window_m"].get<double>() / realized;
   }
 }
 

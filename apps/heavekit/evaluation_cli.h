@@ -56,6 +56,13 @@ sim::OfflineSmoother offline_heave(const std::vector<double>& motion_m_s2, doubl
 // multiples of their limits.
 void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const std::string& sea);
 
+// After add_causal_limit, on a record whose true heave is known: report["causal_limit"]
+// ["realized"], the limit's FIR run on the record over the fixed window (sim/realized_limit.h),
+// and each filter's fixed_window_over_causal_limit and fixed_window_over_realized_limit.
+// Nothing when the limit's check failed.
+void add_realized_limit(nlohmann::json& report, const limit::LimitOptions& options, const std::vector<double>& motion_m_s2,
+                        const std::vector<double>& heave_m, double sample_rate_hz);
+
 // "a,b,c" -> {"a", "b", "c"}; throws std::invalid_argument naming `option` when empty.
 std::vector<std::string> split_comma_list(const std::string& text, const std::string& option);
 

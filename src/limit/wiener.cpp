@@ -106,7 +106,7 @@ struct Correlations {
 
 // The FIR Wiener filter of `taps` taps estimating p(t − lag·T) from a(t − kT), k < taps, with
 // the bias constraints, and its RMS error (and the unconstrained one's).
-FirCheck fir_wiener(const Correlations& c, std::size_t lag, std::size_t taps, int constraints) {
+FirCheck fir_wiener(const Correlations& c, std::size_t lag, std::size_t taps, int constraints, bool keep) {
   std::vector<double> r_aa(c.aa.begin(), c.aa.begin() + static_cast<long>(taps)), r_pa(taps);
   for (std::size_t k = 0; k < taps; ++k) r_pa[k] = c.pa[k > lag ? k - lag : lag - k];
   std::vector<double> h = levinson(r_aa, r_pa);
@@ -139,15 +139,16 @@ FirCheck fir_wiener(const Correlations& c, std::size_t lag, std::size_t taps, in
       for (int b = 0; b < constraints; ++b) h[m] -= lambda(b) * tc[static_cast<std::size_t>(b)][m];
   }
   f.rms_m = std::sqrt(std::max(quadratic_error(r_aa, r_pa, c.p0, h), 0.0));
+  if (keep) f.h = std::move(h);
   return f;
 }
 
 // Lengthen the FIR (doubling from `first` up to `most` taps after the lag) while it lies more
 // than 5 % above its limit.
 FirCheck converging_fir(const Correlations& c, std::size_t lag, std::size_t first, std::size_t most, int constraints,
-                        double limit_rms_m) {
+                        double limit_rms_m, bool keep = false) {
   for (std::size_t taps = first;; taps = std::min(2 * taps, most)) {
-    FirCheck f = fir_wiener(c, lag, lag + taps, constraints);
+    FirCheck f = fir_wiener(c, lag, lag + taps, constraints, keep);
     f.rel_diff = (f.rms_m - limit_rms_m) / limit_rms_m;
     if (f.rel_diff <= 0.05 || taps >= most) return f;
   }
@@ -289,7 +290,7 @@ LimitResult causal_limit(const LimitOptions& o) {
     c.p0 = corr_p[0].real() * to_time;
     const int constraints = o.bias == Bias::none ? 0 : (o.bias == Bias::constant ? 1 : 2);
     const auto first = static_cast<std::size_t>(o.fir_taps), most = static_cast<std::size_t>(o.fir_taps_max);
-    r.fir = converging_fir(c, 0, first, most, constraints, r.causal_rms_m);
+    r.fir = converging_fir(c, 0, first, most, constraints, r.causal_rms_m, o.keep_fir_taps);
     if (lag > 0) r.delayed_fir = converging_fir(c, lag, first, most, constraints, r.delayed_rms_m);
   }
   judge(r, o);

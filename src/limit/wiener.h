@@ -37,6 +37,7 @@
 // (doubled, up to fir_taps_max plus the lag).
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace heavekit::limit {
 
@@ -69,6 +70,7 @@ struct LimitOptions {
   int log2_points = 21;        // N = 2^log2_points
   double omega_max_rad_s = 16.0 * 3.14159265358979323846;  // Ω; grid time step π/Ω = 1/16 s
   bool fir_check = true;
+  bool keep_fir_taps = false;  // the causal FIR's taps in LimitResult::fir.h (limit/realized.h runs them)
   double fir_rate_hz = 16.0;   // Ω/π an integer multiple of it; at Ω/π both solve one problem
   int fir_taps = 8000;         // the causal check's first length (500 s)
   int fir_taps_max = 32000;    // lengthened up to this (plus the lag for the delayed check)
@@ -85,6 +87,9 @@ struct FirCheck {
   int taps = 0;
   double rms_m = 0.0, unconstrained_rms_m = 0.0;
   double rel_diff = 0.0;  // (fir − limit)/limit
+  // With LimitOptions::keep_fir_taps: p̂(t) = Σ_k h_k a(t − kT), T = 1/fir_rate_hz, the
+  // constrained taps (Σ h_k = 0: a constant bias passes nowhere).
+  std::vector<double> h;
 };
 
 struct LimitResult {

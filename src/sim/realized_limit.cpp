@@ -1,0 +1,104 @@
+#include "sim/realized_limit.h"
+
+#include <algorithm>
+#include <complex>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <unsupported/Eigen/FFT>
+
+namespace heavekit::sim {
+
+namespace {
+
+// y_j = Σ_k h_k u_{j−k} for j < u.size(), by one zero-padded FFT product (the direct sum over
+// 10 000 taps was 0.5 s for a 45-min window).
+std::vector<double> convolve(const std::vector<double>& u, const std::vector<double>& h) {
+  std::size_t n = 1;
+  while (n < u.size() + h.size()) n *= 2;
+  std::vector<double> a(n, 0.0), b(n, 0.0);
+  std::copy(u.begin(), u.end(), a.begin());
+  std::copy(h.begin(), h.end(), b.begin());
+  Eigen::FFT<double> fft;
+  std::vector<std::complex<double>> fa, fb;
+  fft.fwd(fa, a);
+  fft.fwd(fb, b);
+  for (std::size_t i = 0; i < fa.size(); ++i) fa[i] *= fb[i];
+  std::vector<double> y;
+  fft.inv(y, fa);
+  y.resize(u.size());
+  return y;
+}
+
+}  // namespace
+
+std::string RealizedLimitOptions::validate() const {
+  std::ostringstream m;
+  if (!(rate_hz >= 2.0 && rate_hz <= 100.0)) m << "rate_hz must be in [2, 100], got " << rate_hz;
+  else if (taps < 64 || taps > 20000) m << "taps must be in [64, 20000], got " << taps;
+  return m.str();
+}
+
+RealizedLimit realized_limit(limit::LimitOptions limit, const std::vector<double>& motion_m_s2, const std::vector<double>& heave_m,
+                             double sample_rate_hz, double begin_s, double end_s, const RealizedLimitOptions& o) {
+  if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument(e);
+  if (!(sample_rate_hz >= o.rate_hz / 1.5 && std::isfinite(sample_rate_hz)))
+    throw std::invalid_argument("sample_rate_hz must be at least rate_hz / 1.5, got " + std::to_string(sample_rate_hz));
+  if (heave_m.size() != motion_m_s2.size())
+    throw std::invalid_argument("heave_m must have the acceleration's length " + std::to_string(motion_m_s2.size()) + ", got " +
+                                std::to_string(heave_m.size()));
+  RealizedLimit r;
+  r.block_samples = static_cast<std::size_t>(std::max(1.0, std::round(sample_rate_hz / o.rate_hz)));
+  const std::size_t m = r.block_samples;
+  r.rate_hz = sample_rate_hz / static_cast<double>(m);
+  r.taps = o.taps;
+  // The grid at the FIR's rate (or a multiple of it that holds the band), so that the FIR
+  // solves the sampled problem of the record's own block rate.
+  const double need = 2.0 * limit.band_high_rad_s * (1.0 + limit.edge_taper);
+  limit.omega_max_rad_s = std::max(1.0, std::ceil(need / (M_PI * r.rate_hz) - 1e-9)) * M_PI * r.rate_hz;
+  limit.fir_check = true;
+  limit.fir_rate_hz = r.rate_hz;
+  limit.fir_taps = limit.fir_taps_max = o.taps;
+  limit.keep_fir_taps = true;
+  limit.delay_s = 0.0;
+  // The grid only as fine as the FIR's correlations need: 2^18 points at 20 Hz span 3.6 h,
+  // 5e-4 rad/s apart (60 across a γ 6 swell's peak). The limit itself is within 0.15 % of the 16-Hz grid of 2^20 points (measured on 12 scenarios).
+  limit.log2_points = 18;
+  while ((std::size_t(1) << limit.log2_points) / 2 <= static_cast<std::size_t>(o.taps) * static_cast<std::size_t>(std::llround(limit.omega_max_rad_s / (M_PI * r.rate_hz))))
+    ++limit.log2_points;
+  const limit::LimitResult lim = limit::causal_limit(limit);
+  if (lim.fir.h.size() != static_cast<std::size_t>(o.taps) || !std::all_of(lim.fir.h.begin(), lim.fir.h.end(), [](double x) { return std::isfinite(x); }))
+    throw std::runtime_error("the limit's causal FIR could not be solved for this sea");
+  r.expected_rms_m = lim.fir.rms_m;
+  r.limit_rms_m = lim.causal_rms_m;
+  const std::vector<double>& h = lim.fir.h;
+  const std::size_t blocks = motion_m_s2.size() / m;
+  std::vector<double> u(blocks);
+  for (std::size_t j = 0; j < blocks; ++j) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < m; ++i) sum += motion_m_s2[j * m + i];
+    u[j] = sum / static_cast<double>(m);
+  }
+  auto centre_s = [&](std::size_t j) { return (static_cast<double>(j * m) + 0.5 * static_cast<double>(m - 1)) / sample_rate_hz; };
+  auto truth = [&](std::size_t j) {
+    const std::size_t first = j * m + (m - 1) / 2;
+    return m % 2 == 1 ? heave_m[first] : 0.5 * (heave_m[first] + heave_m[first + 1]);
+  };
+  const std::size_t history = h.size() - 1;
+  double sum2 = 0.0;
+  std::size_t scored = 0;
+  r.begin_s = std::max(begin_s, history < blocks ? centre_s(history) : end_s);
+  r.end_s = end_s;
+  const std::vector<double> estimate = convolve(u, h);
+  for (std::size_t j = history; j < blocks; ++j) {
+    const double t = centre_s(j);
+    if (t < begin_s || t >= end_s) continue;
+    const double e = estimate[j] - truth(j);
+    sum2 += e * e;
+    ++scored;
+  }
+  r.rms_m = scored ? std::sqrt(sum2 / static_cast<double>(scored)) : NAN;
+  return r;
+}
+
+}  // namespace heavekit::sim
