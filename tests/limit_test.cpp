@@ -312,6 +312,11 @@ TEST_CASE("the limit realized: bad input names the field and the value") {
   bad = {};
   bad.taps = 10;
   CHECK_THAT(message([&] { sim::realized_limit(lo, a, a, 100.0, 0.0, 10.0, bad); }), Catch::Contains("taps") && Catch::Contains("10"));
-  // Too short for the FIR's history: nothing scored, said as NaN, not a number made up.
-  CHECK(std::isnan(sim::realized_limit(lo, a, a, 100.0, 0.0, 10.0).rms_m));
+  // Too short for the shortest FIR (64 taps, 3.2 s at 20 Hz): nothing scored, said as NaN,
+  // not a number made up.
+  const std::vector<double> second(100, 0.0);
+  CHECK(std::isnan(sim::realized_limit(lo, second, second, 100.0, 0.0, 1.0).rms_m));
+  // A window from the start: the FIR is shortened to fit before it, to 64 taps at least.
+  CHECK(sim::realized_limit(lo, a, a, 100.0, 0.0, 10.0).taps == 64);
+  CHECK(sim::realized_limit(lo, a, a, 100.0, 5.0, 10.0).taps == 101);
 }

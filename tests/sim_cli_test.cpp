@@ -143,6 +143,17 @@ TEST_CASE("replay on the model-test record (Froude 1:25): gravity detected, ever
     CHECK(x["rms_over_causal_limit"].get<double>() > 1.0);
   }
   CHECK(j["causal_limit"]["sea"] == "the reference heave's Welch spectrum");
+  // The limit's own FIR on this record (sim/realized_limit.h), shortened to the 107 s before
+  // the window: 3.9× its expected error (measured), since the record holds what the model
+  // lacks; and the filters within 10 % of it there (1.03–1.07; the standard filter 0.79).
+  const auto& realized = j["causal_limit"]["realized"];
+  CHECK(realized["realized_over_expected"].get<double>() > 2.0);
+  CHECK(realized["fir_taps"].get<int>() < 2200);
+  CHECK(realized["scored_s"][0].get<double>() == Approx(j["fixed_window_s"][0].get<double>()));
+  for (const char* f : {"lead_lag", "zero_displacement", "pole_zero"}) {
+    INFO(f);
+    CHECK(j["filters"][f]["fixed_window_over_realized_limit"].get<double>() < 1.15);
+  }
 }
 
 TEST_CASE("the offline smoother matches NumPy's on the trimmed record") {

@@ -122,8 +122,11 @@ Command add_replay_command(CLI::App& root) {
       // The best causal linear estimator had it known the reference heave's spectrum (Welch)
       // and the σn² the designs assume: an optimistic limit (the sensor's other errors aside).
       const sim::RecordSpectrum spectrum = sim::welch_heave_spectrum(reference, rate);
-      add_causal_limit(report, sim::limit_options_from_reference(spectrum, options.sigma2_m2_s3),
-                       "the reference heave's Welch spectrum");
+      const limit::LimitOptions limit = sim::limit_options_from_reference(spectrum, options.sigma2_m2_s3);
+      add_causal_limit(report, limit, "the reference heave's Welch spectrum");
+      // What that optimum did on this record, against the reference: where the sensor and the
+      // reference disagree, no estimator from the sensor gets nearer (sim/realized_limit.h).
+      add_realized_limit(report, limit, motion, reference, rate, true);
     }
     report["record"] = {{"file", o->csv},
                         {"accel_columns", accel_columns},

@@ -201,13 +201,14 @@ void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const
 }
 
 void add_realized_limit(nlohmann::json& report, const limit::LimitOptions& options, const std::vector<double>& motion,
-                        const std::vector<double>& heave, double rate) {
+                        const std::vector<double>& heave, double rate, bool remove_reference_mean) {
   if (!report.contains("causal_limit") || report["causal_limit"]["check"].value("status", "") == "failed" ||
       !report.contains("fixed_window_s"))
     return;
   const double limit = report["causal_limit"]["causal_rms_m"].get<double>();
   const sim::RealizedLimit r =
-      sim::realized_limit(options, motion, heave, rate, report["fixed_window_s"][0].get<double>(), report["fixed_window_s"][1].get<double>());
+      sim::realized_limit(options, motion, heave, rate, report["fixed_window_s"][0].get<double>(), report["fixed_window_s"][1].get<double>(),
+                          sim::RealizedLimitOptions{}, remove_reference_mean);
   auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
   const double realized = r.realized_limit_m();
   report["causal_limit"]["realized"] = {

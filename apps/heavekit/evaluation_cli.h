@@ -61,7 +61,7 @@ void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const
 // and each filter's fixed_window_over_causal_limit and fixed_window_over_realized_limit.
 // Nothing when the limit's check failed.
 void add_realized_limit(nlohmann::json& report, const limit::LimitOptions& options, const std::vector<double>& motion_m_s2,
-                        const std::vector<double>& heave_m, double sample_rate_hz);
+                        const std::vector<double>& heave_m, double sample_rate_hz, bool remove_reference_mean = false);
 
 // "a,b,c" -> {"a", "b", "c"}; throws std::invalid_argument naming `option` when empty.
 std::vector<std::string> split_comma_list(const std::string& text, const std::string& option);

@@ -40,7 +40,8 @@ std::string RealizedLimitOptions::validate() const {
 }
 
 RealizedLimit realized_limit(limit::LimitOptions limit, const std::vector<double>& motion_m_s2, const std::vector<double>& heave_m,
-                             double sample_rate_hz, double begin_s, double end_s, const RealizedLimitOptions& o) {
+                             double sample_rate_hz, double begin_s, double end_s, const RealizedLimitOptions& o,
+                             bool remove_reference_mean) {
   if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument(e);
   if (!(sample_rate_hz >= o.rate_hz / 1.5 && std::isfinite(sample_rate_hz)))
     throw std::invalid_argument("sample_rate_hz must be at least rate_hz / 1.5, got " + std::to_string(sample_rate_hz));
@@ -51,23 +52,25 @@ RealizedLimit realized_limit(limit::LimitOptions limit, const std::vector<double
   r.block_samples = static_cast<std::size_t>(std::max(1.0, std::round(sample_rate_hz / o.rate_hz)));
   const std::size_t m = r.block_samples;
   r.rate_hz = sample_rate_hz / static_cast<double>(m);
-  r.taps = o.taps;
+  // A record shorter than the FIR's span and the window's start: a shorter FIR, whole before
+  // the window (a 260-s flume record scored from 174 s: 3480 taps); its excess is taken off below.
+  r.taps = std::max(64, std::min(o.taps, static_cast<int>(std::floor(std::max(begin_s, 0.0) * r.rate_hz)) + 1));
   // The grid at the FIR's rate (or a multiple of it that holds the band), so that the FIR
   // solves the sampled problem of the record's own block rate.
   const double need = 2.0 * limit.band_high_rad_s * (1.0 + limit.edge_taper);
   limit.omega_max_rad_s = std::max(1.0, std::ceil(need / (M_PI * r.rate_hz) - 1e-9)) * M_PI * r.rate_hz;
   limit.fir_check = true;
   limit.fir_rate_hz = r.rate_hz;
-  limit.fir_taps = limit.fir_taps_max = o.taps;
+  limit.fir_taps = limit.fir_taps_max = r.taps;
   limit.keep_fir_taps = true;
   limit.delay_s = 0.0;
   // The grid only as fine as the FIR's correlations need: 2^18 points at 20 Hz span 3.6 h,
   // 5e-4 rad/s apart (60 across a γ 6 swell's peak). The limit itself is within 0.15 % of the 16-Hz grid of 2^20 points (measured on 12 scenarios).
   limit.log2_points = 18;
-  while ((std::size_t(1) << limit.log2_points) / 2 <= static_cast<std::size_t>(o.taps) * static_cast<std::size_t>(std::llround(limit.omega_max_rad_s / (M_PI * r.rate_hz))))
+  while ((std::size_t(1) << limit.log2_points) / 2 <= static_cast<std::size_t>(r.taps) * static_cast<std::size_t>(std::llround(limit.omega_max_rad_s / (M_PI * r.rate_hz))))
     ++limit.log2_points;
   const limit::LimitResult lim = limit::causal_limit(limit);
-  if (lim.fir.h.size() != static_cast<std::size_t>(o.taps) || !std::all_of(lim.fir.h.begin(), lim.fir.h.end(), [](double x) { return std::isfinite(x); }))
+  if (lim.fir.h.size() != static_cast<std::size_t>(r.taps) || !std::all_of(lim.fir.h.begin(), lim.fir.h.end(), [](double x) { return std::isfinite(x); }))
     throw std::runtime_error("the limit's causal FIR could not be solved for this sea");
   r.expected_rms_m = lim.fir.rms_m;
   r.limit_rms_m = lim.causal_rms_m;
@@ -90,14 +93,19 @@ RealizedLimit realized_limit(limit::LimitOptions limit, const std::vector<double
   r.begin_s = std::max(begin_s, history < blocks ? centre_s(history) : end_s);
   r.end_s = end_s;
   const std::vector<double> estimate = convolve(u, h);
+  double sum = 0.0, reference_sum = 0.0;
   for (std::size_t j = history; j < blocks; ++j) {
     const double t = centre_s(j);
     if (t < begin_s || t >= end_s) continue;
     const double e = estimate[j] - truth(j);
-    sum2 += e * e;
+    sum += e, sum2 += e * e, reference_sum += truth(j);
     ++scored;
   }
-  r.rms_m = scored ? std::sqrt(sum2 / static_cast<double>(scored)) : NAN;
+  if (scored && remove_reference_mean) {  // e + mean: Σ(e + c)² = Σe² + 2cΣe + n c², c the reference's mean
+    const double c = reference_sum / static_cast<double>(scored);
+    sum2 += 2.0 * c * sum + static_cast<double>(scored) * c * c;
+  }
+  r.rms_m = scored ? std::sqrt(std::max(sum2, 0.0) / static_cast<double>(scored)) : NAN;
   return r;
 }
 

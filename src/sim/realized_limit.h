@@ -17,6 +17,11 @@
 // had at the centre, a look-ahead of 20 ms at 20 Hz that flatters it by some 0.3 % (the
 // delayed limit falls 0.86 % for 62.5 ms on constant-bias's sea). Compared at the block's end
 // instead, it would carry the box's 20-ms delay: 1.3 cm on a 3-m, 10-s wave.
+//
+// On a measured record (replay) the FIR is the optimum for the model the limit assumes: the
+// reference's spectrum and σn². Its error there far above its expected one says the record
+// holds an error the model lacks (the sensors against the reference: 6.6× on flume 4101_2,
+// where the filters do better than it), and the limit is then no yardstick for that record.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -27,7 +32,8 @@ namespace heavekit::sim {
 
 struct RealizedLimitOptions {
   double rate_hz = 20.0;  // the FIR's rate, as fs/m for the nearest integer m ≥ 1
-  int taps = 5000;        // its length: 250 s at 20 Hz (+1.6 % over the limit on constant-bias, taken off: below)
+  int taps = 5000;        // its length: 250 s at 20 Hz (+1.6 % over the limit on constant-bias, taken off: below),
+                          // or what the window's start leaves before it
   std::string validate() const;  // empty when valid, else names the field and value
 };
 
@@ -45,10 +51,12 @@ struct RealizedLimit {
 };
 
 // `limit`: the sea and sensor of the record (its grid and FIR settings are set here);
-// `motion_m_s2`: the accelerometer less gravity; `heave_m`: the true heave, same rate.
-// Throws std::invalid_argument naming the field for bad options or mismatched records, and
-// std::runtime_error if the limit's FIR cannot be solved.
+// `motion_m_s2`: the accelerometer less gravity; `heave_m`: the true heave, same rate (a
+// measured reference: remove_reference_mean, its mean over the scored blocks taken off, as
+// the filters' scores do). Throws std::invalid_argument naming the field for bad options or
+// mismatched records, and std::runtime_error if the limit's FIR cannot be solved.
 RealizedLimit realized_limit(limit::LimitOptions limit, const std::vector<double>& motion_m_s2, const std::vector<double>& heave_m,
-                             double sample_rate_hz, double begin_s, double end_s, const RealizedLimitOptions& options = {});
+                             double sample_rate_hz, double begin_s, double end_s, const RealizedLimitOptions& options = {},
+                             bool remove_reference_mean = false);
 
 }  // namespace heavekit::sim

@@ -214,14 +214,17 @@ std::string report_text(const nlohmann::json& r) {
       out << "\n";
       if (r["causal_limit"].contains("realized")) {
         const nlohmann::json& z = r["causal_limit"]["realized"];
-        out << "the limit realized on this record (its FIR at " << num(z["fir_rate_hz"], "%.4g") << " Hz on these waves) over the fixed window: "
-            << num(z["rms_fixed_window_m"], "%.4f") << " m (the FIR " << num(z["fir_rms_fixed_window_m"], "%.4f") << " m, "
-            << num(z["realized_over_expected"], "%.2f") << "x its expected " << num(z["fir_expected_rms_m"], "%.4f")
-            << " m); fixed-window RMS as a multiple of it:";
+        out << "the limit realized on this record (its FIR at " << num(z["fir_rate_hz"], "%.4g") << " Hz on these waves) over "
+            << num(z["scored_s"][0], "%.0f") << "-" << num(z["scored_s"][1], "%.0f") << " s: " << num(z["rms_fixed_window_m"], "%.4f")
+            << " m (the FIR " << num(z["fir_rms_fixed_window_m"], "%.4f") << " m, " << num(z["realized_over_expected"], "%.2f")
+            << "x its expected " << num(z["fir_expected_rms_m"], "%.4f") << " m); fixed-window RMS as a multiple of it:";
         for (const std::string& name : reported_names())
           if (r.at("filters").contains(name) && r["filters"][name].contains("fixed_window_over_realized_limit"))
             out << " " << name << " " << num(r["filters"][name]["fixed_window_over_realized_limit"], "%.2f");
         out << "\n";
+        if (z["realized_over_expected"].is_number() && z["realized_over_expected"].get<double>() > 1.5)
+          out << "  the FIR is over 1.5x its expected error here: the record holds an error the limit's model lacks "
+                 "(sensor against reference), and the limit is no yardstick for it\n";
       }
     }
   }
