@@ -235,6 +235,38 @@ TEST_CASE("from power-on: the Kalman yardstick settles on the fitted sea's causa
 }
 #endif
 
+TEST_CASE("from power-on exactly: the least-squares FIR since power-on falls to the causal limit, never rises, and beats the Kalman filter on the fitted sea") {
+  const double wp = sea::omega_p_from_period(11.0);
+  limit::LimitOptions lo;
+  lo.heave_density = [wp](double w) { return sea::jonswap(w, 4.0, wp, 3.3); };
+  lo.sigma2 = 1e-6;
+  const limit::ExactFromStart e = limit::exact_error_from_start(lo, 0.03, 600.0);
+  REQUIRE(e.heave_rms_m.size() == 601);
+  // Two independent methods on one spectrum: the order-recursive Levinson on the sampled
+  // correlations against the cepstral factorization (0.6 % above it at 600 s, measured).
+  CHECK(e.settled_rms_m >= e.limit_rms_m * (1 - 1e-3));
+  CHECK(rel_diff(e.settled_rms_m, e.limit_rms_m) < 0.015);
+  for (std::size_t i = 1; i < e.heave_rms_m.size(); ++i) CHECK(e.heave_rms_m[i] <= e.heave_rms_m[i - 1] * (1 + 1e-9));
+  CHECK(e.heave_rms_m.front() < 1.0);  // below the heave's own RMS (1.0 m): one sample already tells
+  CHECK(e.time_to_within_10pct_s < 120.0);
+#ifndef HEAVEKIT_SANITIZED  // the Kalman yardstick: 4 s, a minute under ASan
+  // The Kalman filter on the fitted sea (above) carries that fit's heavier flanks: the exact
+  // optimum is below it from power-on on (0.0233 against 0.0278 m at 60 s, 0.0203 against
+  // 0.0246 at 600 s, measured).
+  limit::FromStartOptions k;
+  k.sea.heave_density = lo.heave_density;
+  k.sea.band_low_rad_s = 0.2, k.sea.band_high_rad_s = 3.0, k.sea.omega_p_rad_s = wp, k.sea.sigma2 = 1e-6;
+  k.duration_s = 300.0;
+  const limit::FromStartResult kalman = limit::error_from_start(k);
+  for (std::size_t t : {0, 10, 30, 60, 120, 300}) CHECK(e.heave_rms_m[t] < kalman.heave_rms_m[t]);
+#endif
+  // A known bias is found sooner: without the prior the first 30 s are better.
+  const limit::ExactFromStart known = limit::exact_error_from_start(lo, 0.0, 60.0);
+  CHECK(known.heave_rms_m[30] < e.heave_rms_m[30]);
+  CHECK_THROWS_WITH(limit::exact_error_from_start(lo, -1.0, 60.0), Catch::Contains("bias_prior_m_s2") && Catch::Contains("-1"));
+  CHECK_THROWS_WITH(limit::exact_error_from_start(lo, 0.03, 5.0), Catch::Contains("duration_s") && Catch::Contains("5"));
+}
+
 namespace {
 double mean_of(const std::vector<double>& x) { return std::accumulate(x.begin(), x.end(), 0.0) / double(x.size()); }
 double sd_of(const std::vector<double>& x) {

@@ -133,6 +133,7 @@ Command add_limit_command(CLI::App& root) {
       fs.bias_prior_m_s2 = o->bias_prior;
       fs.duration_s = o->from_start_duration;
       const limit::FromStartResult f = limit::error_from_start(fs);
+      const limit::ExactFromStart x = limit::exact_error_from_start(options, o->bias_prior, o->from_start_duration);
       j["from_start"] = {{"t_s", f.t_s},
                          {"heave_rms_m", f.heave_rms_m},
                          {"bias_rms_m_s2", f.bias_rms_m_s2},
@@ -143,17 +144,27 @@ Command add_limit_command(CLI::App& root) {
                          {"shaping_fit", {{"hs_rel_error", f.shaping.hs_rel_error},
                                           {"spectrum_rel_rms_error", f.shaping.spectrum_rel_rms_error}}},
                          {"method", "Kalman filter on the fitted shaping filter (8 poles) with a bias state, from the sea's "
-                                    "stationary covariance; 16 Hz samples"}};
-      text << "from power-on (Kalman on the fitted sea, bias unknown, 1σ " << o->bias_prior << " m/s²):\n"
-           << "  t [s]   heave RMS [m]   bias RMS [m/s²]\n";
+                                    "stationary covariance; 16 Hz samples"},
+                         {"exact", {{"t_s", x.t_s},
+                                    {"heave_rms_m", x.heave_rms_m},
+                                    {"settled_rms_m", x.settled_rms_m},
+                                    {"time_to_within_10pct_s", x.time_to_within_10pct_s},
+                                    {"limit_rms_m", x.limit_rms_m},
+                                    {"method", "the least-squares linear estimate from every sample since power-on: a FIR growing "
+                                               "with t on the true spectrum's correlations, the bias a prior (limit/from_start.h)"}}}};
+      text << "from power-on (bias unknown, 1σ " << o->bias_prior << " m/s²): the exact optimum on the sea's spectrum, "
+           << "and the Kalman filter on the fitted sea:\n"
+           << "  t [s]   exact heave RMS [m]   Kalman heave RMS [m]   Kalman bias RMS [m/s²]\n";
       for (double t : {0.0, 10.0, 20.0, 30.0, 60.0, 90.0, 120.0, 180.0, 300.0, 600.0, 1200.0, 3600.0}) {
         const auto i = static_cast<std::size_t>(t);
-        if (i >= f.t_s.size()) break;
-        char row[96];
-        std::snprintf(row, sizeof row, "  %5.0f   %13.5g   %15.3g\n", f.t_s[i], f.heave_rms_m[i], f.bias_rms_m_s2[i]);
+        if (i >= f.t_s.size() || i >= x.t_s.size()) break;
+        char row[112];
+        std::snprintf(row, sizeof row, "  %5.0f   %19.5g   %20.5g   %22.3g\n", f.t_s[i], x.heave_rms_m[i], f.heave_rms_m[i], f.bias_rms_m_s2[i]);
         text << row;
       }
-      text << "  settled " << f.settled_rms_m << " m (the fitted spectrum's causal limit: " << f.limit_of_fit_rms_m
+      text << "  exact: settled " << x.settled_rms_m << " m (the causal limit on its grid: " << x.limit_rms_m << " m), within 10 % of it from "
+           << x.time_to_within_10pct_s << " s\n";
+      text << "  Kalman: settled " << f.settled_rms_m << " m (the fitted spectrum's causal limit: " << f.limit_of_fit_rms_m
            << " m), within 10 % of it from " << f.time_to_within_10pct_s << " s\n";
     }
     emit(o->json ? j.dump(2) + "\n" : text.str(), o->out);

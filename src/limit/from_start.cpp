@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "core/polynomial.h"
 #include "core/state_space.h"
@@ -114,6 +115,66 @@ FromStartResult error_from_start(const FromStartOptions& o) {
   lim.fir_check = false;
   r.limit_of_fit_rms_m = causal_limit(lim).causal_rms_m;
   return r;
+}
+
+ExactFromStart exact_error_from_start(LimitOptions o, double bias_prior_m_s2, double duration_s) {
+  if (!(bias_prior_m_s2 >= 0.0 && bias_prior_m_s2 <= 5.0))
+    throw std::invalid_argument("bias_prior_m_s2 must be in [0, 5], got " + std::to_string(bias_prior_m_s2));
+  if (!(duration_s >= 10.0 && duration_s <= 7200.0)) throw std::invalid_argument("duration_s must be in [10, 7200], got " + std::to_string(duration_s));
+  const double rate = o.fir_rate_hz;
+  const auto n = static_cast<std::size_t>(std::llround(duration_s * rate)) + 1;
+  o.fir_check = false;
+  o.correlation_lags = n;
+  o.delay_s = 0.0;
+  const double scale_error = o.scale_error;
+  o.scale_error = 0.0;  // its floor is added at the end, as the limit adds it
+  // 2^18 points, 4e-4 rad/s apart at 16 Hz (the realized limit's grid, sim/realized_limit.h),
+  // or more where the span needs them.
+  o.log2_points = 18;
+  while ((std::size_t(1) << o.log2_points) / 2 <= n * static_cast<std::size_t>(std::llround(o.omega_max_rad_s / (M_PI * rate))) &&
+         o.log2_points < 24)
+    ++o.log2_points;
+  const LimitResult lim = causal_limit(o);
+  std::vector<double> r = lim.correlations.aa;
+  const std::vector<double>& y = lim.correlations.pa;
+  const double p0 = lim.correlations.p0;
+  for (double& v : r) v += bias_prior_m_s2 * bias_prior_m_s2;  // b ~ N(0, σb²), the same in every sample
+  // Levinson over the orders k = 1 … n: f solves R_k f = e_1 (so reverse(f) solves R_k b = e_k),
+  // x solves R_k x = y_k; the estimate from the k samples up to now has mean-square error
+  // p0 − x·y_k.
+  std::vector<double> f{1.0 / r[0]}, x{y[0] / r[0]}, next(n);
+  std::vector<double> mse(n);
+  double xy = x[0] * y[0];
+  mse[0] = p0 - xy;
+  for (std::size_t k = 1; k < n; ++k) {
+    double ef = 0.0, ex = 0.0;
+    for (std::size_t i = 0; i < k; ++i) ef += r[k - i] * f[i], ex += r[k - i] * x[i];
+    const double scale = 1.0 / (1.0 - ef * ef);
+    next.assign(k + 1, 0.0);
+    for (std::size_t i = 0; i < k; ++i) next[i] += scale * f[i], next[i + 1] -= scale * ef * f[k - 1 - i];
+    f.assign(next.begin(), next.begin() + static_cast<long>(k + 1));
+    const double g = y[k] - ex;  // x ← [x; 0] + g · reverse(f)
+    x.push_back(0.0);
+    xy = 0.0;
+    for (std::size_t i = 0; i <= k; ++i) x[i] += g * f[k - i], xy += x[i] * y[i];
+    mse[k] = p0 - xy;
+    if (!std::isfinite(mse[k])) throw std::runtime_error("exact_error_from_start: the Levinson recursion failed at order " + std::to_string(k));
+  }
+  ExactFromStart e;
+  const double floor = std::abs(scale_error) * lim.signal_rms_m, floor2 = floor * floor;
+  const auto every = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(rate)));
+  for (std::size_t k = 0; k < n; k += every) {
+    e.t_s.push_back(static_cast<double>(k) / rate);
+    e.heave_rms_m.push_back(std::sqrt(std::max(mse[k], 0.0) + floor2));
+  }
+  e.settled_rms_m = e.heave_rms_m.back();
+  for (std::size_t i = e.t_s.size(); i-- > 0;)
+    if (e.heave_rms_m[i] > 1.1 * e.settled_rms_m) {
+      e.time_to_within_10pct_s = i + 1 < e.t_s.size() ? e.t_s[i + 1] : NAN;
+      break;
+    }
+  e.limit_rms_m = std::sqrt(lim.causal_rms_m * lim.causal_rms_m + floor2);
+  return e;
 }
 
 }  // namespace heavekit::limit

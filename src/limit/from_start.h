@@ -15,6 +15,7 @@
 
 #include "design/shaping_filter.h"
 #include "design/spectral_cost.h"
+#include "limit/wiener.h"
 
 namespace heavekit::limit {
 
@@ -36,5 +37,23 @@ struct FromStartResult {
 };
 
 FromStartResult error_from_start(const FromStartOptions& options);
+
+// The same yardstick without a model of the sea. The fitted shaping filter's flanks are
+// heavier than the sea's, and the curve above settles at its own limit, 21–27 % above the
+// sea's. Here the estimator is the least-squares linear estimate of p(t) from every sample since
+// power-on: a FIR whose length grows with t, solved on the true spectrum's sampled correlations
+// (limit/wiener.h). The unknown turn-on bias is a prior, σb² added to every R_aa(mT). One
+// Levinson recursion over the orders gives every t at once, in O(n²): 0.2 s for 600 s at
+// 16 Hz. It is exact for the sampled problem, and settled it is the causal limit.
+struct ExactFromStart {
+  std::vector<double> t_s, heave_rms_m;  // once a second, from the first sample
+  double settled_rms_m = 0.0;            // at the end
+  double time_to_within_10pct_s = 0.0;   // from which the error stays within 1.1 × settled
+  double limit_rms_m = 0.0;              // the causal limit on the same grid (the check)
+};
+
+// `limit`: the sea and sensor (its grid is used at fir_rate_hz, 16 Hz by default); throws
+// std::invalid_argument naming the field for a bad prior or duration.
+ExactFromStart exact_error_from_start(LimitOptions limit, double bias_prior_m_s2, double duration_s);
 
 }  // namespace heavekit::limit

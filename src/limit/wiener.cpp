@@ -67,6 +67,9 @@ std::string LimitOptions::validate() const {
     m << "fir_taps_max must be in [fir_taps, 80000], got " << fir_taps_max;
   else if (fir_check && !(fir_rate_hz > 0 && std::abs(std::round(1.0 / (fir_rate_hz * dt)) * fir_rate_hz * dt - 1.0) < 1e-9))
     m << "fir_rate_hz " << fir_rate_hz << " must divide the grid rate " << 1.0 / dt << " Hz";
+  else if (correlation_lags > 0 && !(fir_rate_hz > 0 && std::abs(std::round(1.0 / (fir_rate_hz * dt)) * fir_rate_hz * dt - 1.0) < 1e-9))
+    m << "fir_rate_hz " << fir_rate_hz << " must divide the grid rate " << 1.0 / dt << " Hz for correlation_lags";
+  else if (correlation_lags > 1000000) m << "correlation_lags must be at most 1000000, got " << correlation_lags;
   else if (fir_check && !(M_PI * fir_rate_hz > band_high_rad_s))
     m << "fir_rate_hz " << fir_rate_hz << " puts the Nyquist frequency below the band's top " << band_high_rad_s;
   return m.str();
@@ -262,12 +265,14 @@ LimitResult causal_limit(const LimitOptions& o) {
   r.delayed_rms_m = std::sqrt(std::max(total - delayed, 0.0));
   r.noncausal_rms_m = std::sqrt(noncausal);
   r.parseval_rel_error = std::abs(energy_time - energy_freq) / energy_freq;
-  if (o.fir_check) {
+  if (o.fir_check || o.correlation_lags > 0) {
     // The FIR check: correlations from the same grid, sampled every 1/fir_rate_hz.
     const auto stride = static_cast<std::size_t>(std::llround(1.0 / (o.fir_rate_hz * dt)));
     const auto lag = static_cast<std::size_t>(std::llround(o.delay_s * o.fir_rate_hz));
-    const auto longest = lag + static_cast<std::size_t>(o.fir_taps_max);
-    if (longest * stride >= N / 2) throw std::invalid_argument("fir_taps_max: the filter is longer than half the grid's time span");
+    const auto longest = std::max(o.fir_check ? lag + static_cast<std::size_t>(o.fir_taps_max) : 0, o.correlation_lags);
+    if (longest * stride >= N / 2)
+      throw std::invalid_argument(o.fir_check ? "fir_taps_max: the filter is longer than half the grid's time span"
+                                              : "correlation_lags: longer than half the grid's time span");
     cvec spectrum(N), corr_p, corr_pa, corr_aa;
     for (std::size_t j = 0; j < N; ++j) spectrum[j] = phi_p[j];
     fft.inv(corr_p, spectrum);
@@ -288,10 +293,15 @@ LimitResult causal_limit(const LimitOptions& o) {
     if (qb > 0.0)
       for (std::size_t m = 0; m < longest; ++m) c.aa[m] += qb / (2.0 * corner) * std::exp(-corner * static_cast<double>(m) / o.fir_rate_hz);
     c.p0 = corr_p[0].real() * to_time;
-    const int constraints = o.bias == Bias::none ? 0 : (o.bias == Bias::constant ? 1 : 2);
-    const auto first = static_cast<std::size_t>(o.fir_taps), most = static_cast<std::size_t>(o.fir_taps_max);
-    r.fir = converging_fir(c, 0, first, most, constraints, r.causal_rms_m, o.keep_fir_taps);
-    if (lag > 0) r.delayed_fir = converging_fir(c, lag, first, most, constraints, r.delayed_rms_m);
+    if (o.fir_check) {
+      const int constraints = o.bias == Bias::none ? 0 : (o.bias == Bias::constant ? 1 : 2);
+      const auto first = static_cast<std::size_t>(o.fir_taps), most = static_cast<std::size_t>(o.fir_taps_max);
+      r.fir = converging_fir(c, 0, first, most, constraints, r.causal_rms_m, o.keep_fir_taps);
+      if (lag > 0) r.delayed_fir = converging_fir(c, lag, first, most, constraints, r.delayed_rms_m);
+    }
+    if (o.correlation_lags > 0)
+      r.correlations = {o.fir_rate_hz, std::vector<double>(c.aa.begin(), c.aa.begin() + static_cast<long>(o.correlation_lags)),
+                        std::vector<double>(c.pa.begin(), c.pa.begin() + static_cast<long>(o.correlation_lags)), c.p0};
   }
   judge(r, o);
   // The scale error's floor, on every bound (after the check, which is of the factorization).

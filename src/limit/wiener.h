@@ -70,7 +70,10 @@ struct LimitOptions {
   int log2_points = 21;        // N = 2^log2_points
   double omega_max_rad_s = 16.0 * 3.14159265358979323846;  // Ω; grid time step π/Ω = 1/16 s
   bool fir_check = true;
-  bool keep_fir_taps = false;  // the causal FIR's taps in LimitResult::fir.h (limit/realized.h runs them)
+  bool keep_fir_taps = false;  // the causal FIR's taps in LimitResult::fir.h (sim/realized_limit.h runs them)
+  // > 0: LimitResult::correlations holds this many lags of the sampled problem at fir_rate_hz
+  // (limit/from_start.h solves the estimator from power-on with them), FIR check or not.
+  std::size_t correlation_lags = 0;
   double fir_rate_hz = 16.0;   // Ω/π an integer multiple of it; at Ω/π both solve one problem
   int fir_taps = 8000;         // the causal check's first length (500 s)
   int fir_taps_max = 32000;    // lengthened up to this (plus the lag for the delayed check)
@@ -92,6 +95,14 @@ struct FirCheck {
   std::vector<double> h;
 };
 
+// The sampled problem's correlations at rate_hz, m = 0 … lags − 1: R_aa(mT) with the noise
+// (σn²·fs at m = 0) and the walk, R_pa(mT) = E[p(t) a(t − mT)], and R_p(0).
+struct SampledCorrelations {
+  double rate_hz = 0.0;
+  std::vector<double> aa, pa;
+  double p0 = 0.0;
+};
+
 struct LimitResult {
   double signal_rms_m = 0.0;     // √m0 over the band
   double causal_rms_m = 0.0;     // Wiener-Kolmogorov, by spectral factorization
@@ -101,6 +112,7 @@ struct LimitResult {
   double parseval_rel_error = 0.0;  // ∫|g|²dt against (1/2π)∫|G|²dω: the grid's accuracy
   FirCheck fir;                  // the causal FIR, bias constraints included
   FirCheck delayed_fir;          // lag D, when delay_s > 0
+  SampledCorrelations correlations;  // with LimitOptions::correlation_lags
   CheckStatus check = CheckStatus::skipped;
   std::string check_reason;
 };
