@@ -280,8 +280,8 @@ double sd_of(const std::vector<double>& x) {
 TEST_CASE("the limit realized on a record: the limit on average over seeds, beaten by no filter, and a filter's multiple of it steadier than of the expectation") {
   // Measured on constant-bias, seeds 1–12 (sim/realized_limit.h): the FIR realized / expected
   // 1.016 ± 0.060; the observer 1.207 ± 0.059 × the limit, 1.17 ± 0.02 × the limit realized.
-#ifdef HEAVEKIT_SANITIZED
-  const int seeds = 2;
+#ifdef HEAVEKIT_SANITIZED  // the memory checks need one record, not the statistics
+  const int seeds = 1;
 #else
   const int seeds = 6;
 #endif
