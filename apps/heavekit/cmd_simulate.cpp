@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "core/units.h"
 #include "evaluation_cli.h"
+#include "heavekit/runtime/transient_correction.h"
 #include "limit/wiener.h"
 #include "sim/events.h"
 #include "sim/report.h"
@@ -180,6 +181,9 @@ Command add_simulate_command(CLI::App& root) {
       std::vector<double> motion(trial.accelerometer_m_s2.size());
       for (std::size_t k = 0; k < motion.size(); ++k) motion[k] = trial.accelerometer_m_s2[k] - options.gravity_m_s2;
       add_realized_limit(report, sim::limit_options(s), motion, trial.truth.heave_m, s.sample_rate_hz);
+      sim::Scenario first_sea = s;  // power-on meets the sea before any change
+      first_sea.changes.clear();
+      add_power_on_optimum(report, sim::limit_options(first_sea), double(runtime::TransientOptions<double>{}.bias_prior_m_s2), s.duration_s);
     }
     report["run"]["synthesis_s"] = synthesis_s;
     report["run"]["filters_s"] = filters_s;

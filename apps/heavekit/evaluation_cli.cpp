@@ -11,6 +11,7 @@
 #include "core/units.h"
 #include "sea/spectra.h"
 #include "io/atomic_file.h"
+#include "limit/from_start.h"
 #include "sim/offline.h"
 #include "sim/realized_limit.h"
 #include "sim/report.h"
@@ -228,6 +229,32 @@ void add_realized_limit(nlohmann::json& report, const limit::LimitOptions& optio
     if (!f["rms_fixed_window_m"].is_number()) continue;
     f["fixed_window_over_causal_limit"] = f["rms_fixed_window_m"].get<double>() / limit;
     if (std::isfinite(realized) && realized > 0.0) f["fixed_window_over_realized_limit"] = f["rms_fixed_window_m"].get<double>() / realized;
+  }
+}
+
+void add_power_on_optimum(nlohmann::json& report, const limit::LimitOptions& first_sea, double bias_prior, double duration_s) {
+  if (!report.contains("causal_limit") || report["causal_limit"]["check"].value("status", "") == "failed") return;
+  const double span = std::min(300.0, std::max(10.0, std::floor(duration_s)));
+  const limit::ExactFromStart e = limit::exact_error_from_start(first_sea, bias_prior, span);
+  auto rms_first = [&](double seconds) {  // the per-second curve's mean square over [0, seconds)
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < e.t_s.size() && e.t_s[i] < seconds; ++i) sum += e.heave_rms_m[i] * e.heave_rms_m[i], ++n;
+    return n ? std::sqrt(sum / static_cast<double>(n)) : NAN;
+  };
+  const double first60 = rms_first(60.0);
+  report["causal_limit"]["from_power_on"] = {
+      {"bias_prior_m_s2", bias_prior},
+      {"rms_first_60s_m", first60},
+      {"rms_first_300s_m", span >= 300.0 ? nlohmann::json(rms_first(300.0)) : nlohmann::json()},
+      {"time_to_within_10pct_s", e.time_to_within_10pct_s},
+      {"method", "the least-squares linear estimate from every sample since power-on, on the first sea's spectrum, the bias "
+                 "unknown with the runtime's prior (limit/from_start.h); an expectation"}};
+  for (auto& [name, f] : report["filters"].items()) {
+    (void)name;
+    for (auto& event : f["events"])
+      if (event["kind"] == "power_on" && event["rms_first_60s_m"].is_number())
+        event["rms_first_60s_over_optimum"] = event["rms_first_60s_m"].get<double>() / first60;
   }
 }
 

@@ -63,6 +63,12 @@ void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const
 void add_realized_limit(nlohmann::json& report, const limit::LimitOptions& options, const std::vector<double>& motion_m_s2,
                         const std::vector<double>& heave_m, double sample_rate_hz, bool remove_reference_mean = false);
 
+// report["causal_limit"]["from_power_on"]: the exact optimum from power-on for `first_sea`
+// (limit/from_start.h), the turn-on bias unknown with 1σ `bias_prior_m_s2` (the runtime's
+// own prior), its RMS over the first 60 and 300 s; and each filter's power-on event its
+// rms_first_60s_over_optimum. An expectation, as the limit is.
+void add_power_on_optimum(nlohmann::json& report, const limit::LimitOptions& first_sea, double bias_prior_m_s2, double duration_s);
+
 // "a,b,c" -> {"a", "b", "c"}; throws std::invalid_argument naming `option` when empty.
 std::vector<std::string> split_comma_list(const std::string& text, const std::string& option);
 
