@@ -11,8 +11,8 @@ namespace heavekit::sim {
 
 namespace {
 
-// y_j = Σ_k h_k u_{j−k} for j < u.size(), by one zero-padded FFT product (the direct sum over
-// 10 000 taps was 0.5 s for a 45-min window).
+// y_j = Σ_k h_k u_{j−k} for j < u.size(), by one zero-padded FFT product (the direct sum took
+// 0.5 s for a 45-min window at 10 000 taps).
 std::vector<double> convolve(const std::vector<double>& u, const std::vector<double>& h) {
   std::size_t n = 1;
   while (n < u.size() + h.size()) n *= 2;
@@ -65,7 +65,8 @@ RealizedLimit realized_limit(limit::LimitOptions limit, const std::vector<double
   limit.keep_fir_taps = true;
   limit.delay_s = 0.0;
   // The grid only as fine as the FIR's correlations need: 2^18 points at 20 Hz span 3.6 h,
-  // 5e-4 rad/s apart (60 across a γ 6 swell's peak). The limit itself is within 0.15 % of the 16-Hz grid of 2^20 points (measured on 12 scenarios).
+  // 5e-4 rad/s apart (60 across a γ 6 swell's peak). Its limit is within 0.15 % of the 16-Hz
+  // grid's of 2^20 points (measured on 12 scenarios).
   limit.log2_points = 18;
   while ((std::size_t(1) << limit.log2_points) / 2 <= static_cast<std::size_t>(r.taps) * static_cast<std::size_t>(std::llround(limit.omega_max_rad_s / (M_PI * r.rate_hz))))
     ++limit.log2_points;
