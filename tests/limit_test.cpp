@@ -348,6 +348,16 @@ TEST_CASE("the limit realized: bad input names the field and the value") {
   // not a number made up.
   const std::vector<double> second(100, 0.0);
   CHECK(std::isnan(sim::realized_limit(lo, second, second, 100.0, 0.0, 1.0).rms_m));
+  // A record slower than the FIR's 20 Hz is taken at its own rate (simulate --rate 5 had
+  // stopped with an error here); one faster by a non-integer ratio, at the nearest divisor.
+  const std::vector<double> slow(3000, 0.0);
+  const sim::RealizedLimit five = sim::realized_limit(lo, slow, slow, 5.0, 300.0, 600.0);
+  CHECK(five.rate_hz == 5.0);
+  CHECK(five.block_samples == 1);
+  CHECK(five.taps == 1501);
+  CHECK(sim::realized_limit(lo, a, a, 30.0, 20.0, 33.0).rate_hz == 15.0);                 // m = round(1.5) = 2
+  CHECK(sim::realized_limit(lo, a, a, 50.0, 10.0, 20.0).rate_hz == Approx(50.0 / 3.0));  // m = round(2.5) = 3
+  CHECK_THAT(message([&] { sim::realized_limit(lo, a, a, 0.0, 0.0, 10.0); }), Catch::Contains("sample_rate_hz"));
   // A window from the start: the FIR is shortened to fit before it, to 64 taps at least.
   CHECK(sim::realized_limit(lo, a, a, 100.0, 0.0, 10.0).taps == 64);
   CHECK(sim::realized_limit(lo, a, a, 100.0, 5.0, 10.0).taps == 101);

@@ -66,6 +66,18 @@ TEST_CASE("simulate --json has the documented shape, with Table 1's percentages"
   }
 }
 
+// A record slower than the realized limit's 20 Hz: the limit's FIR runs at the record's own
+// rate (at 5 Hz simulate had stopped with "sample_rate_hz must be at least rate_hz / 1.5").
+TEST_CASE("simulate at 5 Hz: the limit, its realization at 5 Hz and the power-on optimum are all reported") {
+  const auto r = run_cli("simulate --scenario wind-sea --rate 5 --duration 1200 --filters pole-zero --json", source);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["causal_limit"]["realized"]["fir_rate_hz"].get<double>() == 5.0);
+  CHECK(j["causal_limit"]["realized"]["rms_fixed_window_m"].is_number());
+  CHECK(j["filters"]["pole_zero"]["fixed_window_over_realized_limit"].get<double>() > 1.0);
+  CHECK(j["causal_limit"]["from_power_on"]["rms_first_60s_m"].is_number());
+}
+
 // The observer and the higher order carry Family::standard as a placeholder: neither may be
 // taken for the standard filter (the observer was: "standard 894 % of standard"), and the
 // text report lists the observer as the JSON does. --fixed holds the observer's model too.

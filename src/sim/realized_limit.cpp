@@ -43,12 +43,13 @@ RealizedLimit realized_limit(limit::LimitOptions limit, const std::vector<double
                              double sample_rate_hz, double begin_s, double end_s, const RealizedLimitOptions& o,
                              bool remove_reference_mean) {
   if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument(e);
-  if (!(sample_rate_hz >= o.rate_hz / 1.5 && std::isfinite(sample_rate_hz)))
-    throw std::invalid_argument("sample_rate_hz must be at least rate_hz / 1.5, got " + std::to_string(sample_rate_hz));
+  if (!(sample_rate_hz > 0.0 && std::isfinite(sample_rate_hz)))
+    throw std::invalid_argument("sample_rate_hz must be finite and > 0, got " + std::to_string(sample_rate_hz));
   if (heave_m.size() != motion_m_s2.size())
     throw std::invalid_argument("heave_m must have the acceleration's length " + std::to_string(motion_m_s2.size()) + ", got " +
                                 std::to_string(heave_m.size()));
   RealizedLimit r;
+  // A record slower than rate_hz is taken at its own rate (a 5-Hz record: blocks of one sample).
   r.block_samples = static_cast<std::size_t>(std::max(1.0, std::round(sample_rate_hz / o.rate_hz)));
   const std::size_t m = r.block_samples;
   r.rate_hz = sample_rate_hz / static_cast<double>(m);

@@ -31,7 +31,7 @@
 namespace heavekit::sim {
 
 struct RealizedLimitOptions {
-  double rate_hz = 20.0;  // the FIR's rate, as fs/m for the nearest integer m ≥ 1
+  double rate_hz = 20.0;  // the FIR's rate, as fs/m for the nearest integer m ≥ 1 (fs itself below it)
   int taps = 5000;        // its length: 250 s at 20 Hz (+1.6 % over the limit on constant-bias, taken off: below),
                           // or what the window's start leaves before it
   std::string validate() const;  // empty when valid, else names the field and value
