@@ -152,13 +152,11 @@ Command add_simulate_command(CLI::App& root) {
     const auto start = std::chrono::steady_clock::now();
     const sim::Trial trial = sim::run_trial(s);
     const auto synthesized = std::chrono::steady_clock::now();
+    std::vector<double> motion(trial.accelerometer_m_s2.size());  // gravity removed: the smoother's and the limits' input
+    for (std::size_t k = 0; k < motion.size(); ++k) motion[k] = trial.accelerometer_m_s2[k] - options.gravity_m_s2;
     nlohmann::json smoother;
     std::optional<sim::OfflineSmoother> offline;
-    if (o->evaluation.offline) {
-      std::vector<double> motion(trial.accelerometer_m_s2.size());
-      for (std::size_t k = 0; k < motion.size(); ++k) motion[k] = trial.accelerometer_m_s2[k] - options.gravity_m_s2;
-      offline = offline_heave(motion, s.sample_rate_hz, options.sigma2_m2_s3, 0.0, smoother);
-    }
+    if (o->evaluation.offline) offline = offline_heave(motion, s.sample_rate_hz, options.sigma2_m2_s3, 0.0, smoother);
     nlohmann::json report = evaluate(o->evaluation, options, trial.accelerometer_m_s2, trial.truth.heave_m, s.sample_rate_hz,
                                      false, sim::events_of(s), offline ? &*offline : nullptr);
     if (o->evaluation.offline) report["offline_smoother"]["design"] = smoother;
@@ -176,11 +174,10 @@ Command add_simulate_command(CLI::App& root) {
     if (s.name == "paper-table1") report["paper_table1"] = sim::paper_table1();
     if (!o->no_limit) {
       // Scores against the best causal linear estimator for this sea and sensor (limit/wiener.h).
-      add_causal_limit(report, sim::limit_options(s), s.changes.empty() ? "the scenario's sea" : "the sea after the last change");
+      const limit::LimitOptions limit = sim::limit_options(s);
+      add_causal_limit(report, limit, s.changes.empty() ? "the scenario's sea" : "the sea after the last change");
       // And what the optimum did on these waves: the limit's FIR on this record.
-      std::vector<double> motion(trial.accelerometer_m_s2.size());
-      for (std::size_t k = 0; k < motion.size(); ++k) motion[k] = trial.accelerometer_m_s2[k] - options.gravity_m_s2;
-      add_realized_limit(report, sim::limit_options(s), motion, trial.truth.heave_m, s.sample_rate_hz);
+      add_realized_limit(report, limit, motion, trial.truth.heave_m, s.sample_rate_hz);
       sim::Scenario first_sea = s;  // power-on meets the sea before any change
       first_sea.changes.clear();
       add_power_on_optimum(report, sim::limit_options(first_sea), double(runtime::TransientOptions<double>{}.bias_prior_m_s2), s.duration_s);

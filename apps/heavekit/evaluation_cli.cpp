@@ -201,11 +201,16 @@ void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const
   }
 }
 
+namespace {
+// add_causal_limit ran and its check did not fail: its multiples may be taken.
+bool limit_holds(const nlohmann::json& report) {
+  return report.contains("causal_limit") && report["causal_limit"]["check"].value("status", "") != "failed";
+}
+}  // namespace
+
 void add_realized_limit(nlohmann::json& report, const limit::LimitOptions& options, const std::vector<double>& motion,
                         const std::vector<double>& heave, double rate, bool remove_reference_mean) {
-  if (!report.contains("causal_limit") || report["causal_limit"]["check"].value("status", "") == "failed" ||
-      !report.contains("fixed_window_s"))
-    return;
+  if (!limit_holds(report) || !report.contains("fixed_window_s")) return;
   const double limit = report["causal_limit"]["causal_rms_m"].get<double>();
   const sim::RealizedLimit r =
       sim::realized_limit(options, motion, heave, rate, report["fixed_window_s"][0].get<double>(), report["fixed_window_s"][1].get<double>(),
@@ -233,7 +238,7 @@ void add_realized_limit(nlohmann::json& report, const limit::LimitOptions& optio
 }
 
 void add_power_on_optimum(nlohmann::json& report, const limit::LimitOptions& first_sea, double bias_prior, double duration_s) {
-  if (!report.contains("causal_limit") || report["causal_limit"]["check"].value("status", "") == "failed") return;
+  if (!limit_holds(report)) return;
   const double span = std::min(300.0, std::max(10.0, std::floor(duration_s)));
   const limit::ExactFromStart e = limit::exact_error_from_start(first_sea, bias_prior, span);
   auto rms_first = [&](double seconds) {  // the per-second curve's mean square over [0, seconds)

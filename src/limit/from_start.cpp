@@ -130,10 +130,7 @@ ExactFromStart exact_error_from_start(LimitOptions o, double bias_prior_m_s2, do
   o.scale_error = 0.0;  // its floor is added at the end, as the limit adds it
   // 2^18 points, 4e-4 rad/s apart at 16 Hz (the realized limit's grid, sim/realized_limit.h),
   // or more where the span needs them.
-  o.log2_points = 18;
-  while ((std::size_t(1) << o.log2_points) / 2 <= n * static_cast<std::size_t>(std::llround(o.omega_max_rad_s / (M_PI * rate))) &&
-         o.log2_points < 24)
-    ++o.log2_points;
+  o.log2_points = log2_points_for_lags(o, n, 18);
   const LimitResult lim = causal_limit(o);
   std::vector<double> r = lim.correlations.aa;
   const std::vector<double>& y = lim.correlations.pa;
@@ -142,7 +139,7 @@ ExactFromStart exact_error_from_start(LimitOptions o, double bias_prior_m_s2, do
   // Levinson over the orders k = 1 … n: f solves R_k f = e_1 (so reverse(f) solves R_k b = e_k),
   // x solves R_k x = y_k; the estimate from the k samples up to now has mean-square error
   // p0 − x·y_k.
-  std::vector<double> f{1.0 / r[0]}, x{y[0] / r[0]}, next(n);
+  std::vector<double> f{1.0 / r[0]}, x{y[0] / r[0]}, next;
   std::vector<double> mse(n);
   double xy = x[0] * y[0];
   mse[0] = p0 - xy;
@@ -152,7 +149,7 @@ ExactFromStart exact_error_from_start(LimitOptions o, double bias_prior_m_s2, do
     const double scale = 1.0 / (1.0 - ef * ef);
     next.assign(k + 1, 0.0);
     for (std::size_t i = 0; i < k; ++i) next[i] += scale * f[i], next[i + 1] -= scale * ef * f[k - 1 - i];
-    f.assign(next.begin(), next.begin() + static_cast<long>(k + 1));
+    f.swap(next);
     const double g = y[k] - ex;  // x ← [x; 0] + g · reverse(f)
     x.push_back(0.0);
     xy = 0.0;

@@ -65,10 +65,9 @@ std::string LimitOptions::validate() const {
   else if (fir_check && (fir_taps < 16 || fir_taps > 20000)) m << "fir_taps must be in [16, 20000], got " << fir_taps;
   else if (fir_check && (fir_taps_max < fir_taps || fir_taps_max > 80000))
     m << "fir_taps_max must be in [fir_taps, 80000], got " << fir_taps_max;
-  else if (fir_check && !(fir_rate_hz > 0 && std::abs(std::round(1.0 / (fir_rate_hz * dt)) * fir_rate_hz * dt - 1.0) < 1e-9))
+  else if ((fir_check || correlation_lags > 0) &&
+           !(fir_rate_hz > 0 && std::abs(std::round(1.0 / (fir_rate_hz * dt)) * fir_rate_hz * dt - 1.0) < 1e-9))
     m << "fir_rate_hz " << fir_rate_hz << " must divide the grid rate " << 1.0 / dt << " Hz";
-  else if (correlation_lags > 0 && !(fir_rate_hz > 0 && std::abs(std::round(1.0 / (fir_rate_hz * dt)) * fir_rate_hz * dt - 1.0) < 1e-9))
-    m << "fir_rate_hz " << fir_rate_hz << " must divide the grid rate " << 1.0 / dt << " Hz for correlation_lags";
   else if (correlation_lags > 1000000) m << "correlation_lags must be at most 1000000, got " << correlation_lags;
   else if (fir_check && !(M_PI * fir_rate_hz > band_high_rad_s))
     m << "fir_rate_hz " << fir_rate_hz << " puts the Nyquist frequency below the band's top " << band_high_rad_s;
@@ -210,6 +209,13 @@ void judge(LimitResult& r, const LimitOptions& o) {
 }
 
 }  // namespace
+
+int log2_points_for_lags(const LimitOptions& o, std::size_t lags, int at_least) {
+  const auto stride = static_cast<std::size_t>(std::max(1LL, std::llround(o.omega_max_rad_s / (M_PI * o.fir_rate_hz))));
+  int log2 = at_least;
+  while (log2 < 24 && (std::size_t(1) << log2) / 2 <= lags * stride) ++log2;
+  return log2;
+}
 
 LimitResult causal_limit(const LimitOptions& o) {
   if (const std::string m = o.validate(); !m.empty()) throw std::invalid_argument(m);

@@ -119,4 +119,8 @@ struct LimitResult {
 
 LimitResult causal_limit(const LimitOptions& options);
 
+// The least log2_points ≥ at_least whose grid holds `lags` samples at fir_rate_hz within half
+// its time span (what causal_limit asks of a FIR or of correlation_lags), at most 24.
+int log2_points_for_lags(const LimitOptions& options, std::size_t lags, int at_least);
+
 }  // namespace heavekit::limit

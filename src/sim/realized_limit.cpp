@@ -68,9 +68,7 @@ RealizedLimit realized_limit(limit::LimitOptions limit, const std::vector<double
   // The grid only as fine as the FIR's correlations need: 2^18 points at 20 Hz span 3.6 h,
   // 5e-4 rad/s apart (60 across a γ 6 swell's peak). Its limit is within 0.15 % of the 16-Hz
   // grid's of 2^20 points (measured on 12 scenarios).
-  limit.log2_points = 18;
-  while ((std::size_t(1) << limit.log2_points) / 2 <= static_cast<std::size_t>(r.taps) * static_cast<std::size_t>(std::llround(limit.omega_max_rad_s / (M_PI * r.rate_hz))))
-    ++limit.log2_points;
+  limit.log2_points = limit::log2_points_for_lags(limit, static_cast<std::size_t>(r.taps), 18);
   const limit::LimitResult lim = limit::causal_limit(limit);
   if (lim.fir.h.size() != static_cast<std::size_t>(r.taps) || !std::all_of(lim.fir.h.begin(), lim.fir.h.end(), [](double x) { return std::isfinite(x); }))
     throw std::runtime_error("the limit's causal FIR could not be solved for this sea");
