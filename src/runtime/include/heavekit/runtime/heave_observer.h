@@ -325,7 +325,7 @@ class HeaveObserver {
     double a = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       double row = 0.0;
-      for (std::size_t j = 0; j < n; ++j) row += double(gains_.phi[i][j]) * double(xt_[j]);
+      for (std::size_t j = 0; j < n; ++j) row += double(gains_.phi(i, j)) * double(xt_[j]);
       a += h_d_[i] * row;
     }
     return a;

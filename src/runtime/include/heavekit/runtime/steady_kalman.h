@@ -5,6 +5,7 @@
 // with Φ lower block triangular (observer_design.h): the products outside the pattern are
 // skipped, and the eigenvalues stay the sections' own when Φ is rounded to float.
 #include <cstddef>
+#include <utility>
 
 #include "heavekit/runtime/observer_design.h"
 
@@ -12,26 +13,28 @@ namespace heavekit::runtime {
 
 template <class T, std::size_t n>
 struct SteadyKalman {
-  T phi[n][n] = {}, k[n] = {}, h[n] = {}, cp[n] = {}, cv[n] = {};
+  static constexpr std::size_t sea_states = n - 1;  // the bias last
+  // Φ x is summed over groups of `lanes` rows, each group over the columns its rows reach: a
+  // vector register's width where the target has one, else a section (two rows), where the
+  // groups are the pattern itself: 85 of the 169 products.
+#if defined(__SSE2__) || defined(__ARM_NEON) || defined(__ALTIVEC__)
+  static constexpr std::size_t lanes = 16 / sizeof(T) >= 2 ? 16 / sizeof(T) : 2;
+#else
+  static constexpr std::size_t lanes = 2;
+#endif
+  static_assert(n % 2 == 1 && sea_states % lanes == 0, "SteadyKalman: sections of two rows, and the bias last");
+  T phi_by_column[n][n] = {}, k[n] = {}, h[n] = {}, cp[n] = {}, cv[n] = {};  // column j is Φ(·, j)
   void set(const ObserverDesign& d) noexcept {
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t j = 0; j < n; ++j) phi[i][j] = T(d.Phi(i, j));
-      k[i] = T(d.K(i, 0)), h[i] = T(d.H(0, i)), cp[i] = T(d.Cp(0, i)), cv[i] = T(d.Cv(0, i));
+    for (std::size_t j = 0; j < n; ++j) {
+      for (std::size_t i = 0; i < n; ++i) phi_by_column[j][i] = T(d.Phi(i, j));
+      k[j] = T(d.K(j, 0)), h[j] = T(d.H(0, j)), cp[j] = T(d.Cp(0, j)), cv[j] = T(d.Cv(0, j));
     }
   }
-  // Φ is lower block triangular (observer_design.h): section k's two rows reach columns
-  // ≤ 2k + 1, the bias row only itself: 85 of the 169 products. The two rows of a section
-  // are summed together, each x[j] loaded once (a tenth less time than row by row, measured;
-  // each sum in the same order, so the same bits).
+  T phi(std::size_t i, std::size_t j) const noexcept { return phi_by_column[j][i]; }
   T step(T (&x)[n], T u, bool good) const noexcept {  // returns the innovation (0 when not good)
-    static_assert(n % 2 == 1, "SteadyKalman: sections of two rows, and the bias last");
     T next[n];
-    for (std::size_t r = 0; r + 1 < n; r += 2) {
-      T a = T(0), b = T(0);
-      for (std::size_t j = 0; j < r + 2; ++j) a += phi[r][j] * x[j], b += phi[r + 1][j] * x[j];
-      next[r] = a, next[r + 1] = b;
-    }
-    next[n - 1] = phi[n - 1][n - 1] * x[n - 1];
+    row_groups(x, next, std::make_index_sequence<sea_states / lanes>());
+    next[n - 1] = phi_by_column[n - 1][n - 1] * x[n - 1];
     T innovation = T(0);
     if (good) {
       innovation = u;
@@ -41,6 +44,31 @@ struct SteadyKalman {
     for (std::size_t i = 0; i < n; ++i) x[i] = next[i];
     return innovation;
   }
+
+ private:
+  // Rows g … g + lanes − 1 of Φ x reach columns ≤ g + lanes − 1 (Φ is lower block triangular
+  // by sections of two rows). Each row's sum runs over its columns in ascending order, as a
+  // row-by-row loop's would (the products beyond a row's section are the pattern's zeros,
+  // and adding one leaves a sum as it is): the same bits. The columns are written out, not
+  // looped: GCC's loop vectorizer took such a loop across its columns, with shuffles, at
+  // twice the time of the scalar loop; written out, a column of a group is one vector product
+  // and sum (BM_ObserverStep<float> 74 → 60–63 ns on the 2-core host, 2026-12-22; double,
+  // with two lanes, within its noise).
+  template <std::size_t... group>
+  void row_groups(const T (&x)[n], T (&next)[n], std::index_sequence<group...>) const noexcept {
+    (row_group<lanes * group>(x, next, std::make_index_sequence<lanes * group + lanes>()), ...);
+  }
+  template <std::size_t g, std::size_t... column>
+  void row_group(const T (&x)[n], T (&next)[n], std::index_sequence<column...>) const noexcept {
+    T sum[lanes] = {};
+    ((add_column(sum, phi_by_column[column] + g, x[column])), ...);
+    for (std::size_t l = 0; l < lanes; ++l) next[g + l] = sum[l];
+  }
+  static void add_column(T (&sum)[lanes], const T* column, T x) noexcept {
+    for (std::size_t l = 0; l < lanes; ++l) sum[l] += column[l] * x;
+  }
+
+ public:
   T heave(const T (&x)[n]) const noexcept {
     T p = T(0);
     for (std::size_t i = 0; i < n; ++i) p += cp[i] * x[i];
