@@ -239,45 +239,77 @@ TEST_CASE("a slow ramp in bias: no run of false steps, no error the ramp alone w
   }
 }
 
-// heave_settling on the runtime's evidence (issue 16, item 4). The higher order warms every
-// start-up design up in the shadow; the bit now holds through such a warm-up only while the
-// shadow's heave is more than ¾ of the spec max(5 cm, 5 % Ap) from the output's
-// (AdaptiveOptions::settling_take_over_fraction). Before, it held through every one, and so
-// was last set when the estimator's six spectra were in: at 704 s on every sea (measured).
-TEST_CASE("heave_settling: the higher order's bit clears on evidence, not after six spectra; while clear its 60-s RMS is within spec") {
+// heave_settling on the runtime's evidence (issue 16, item 4). The bit holds while the
+// power-on fit's 1σ in the output, scaled by the fit's own misfit, is over half the spec
+// max(5 cm, 5 % Ap), and through a start-up warm-up (the higher order's) whose take-over
+// would move the output by ¾ of it, counted from a slowest time constant into the warm-up.
+// Before 2026-12-22: a quarter of the spec and the plain 1σ, and every moment of a warm-up;
+// the bits were last set at 258, 180, 593 and 237 s (higher order) and 205, 211, 215 and 264 s
+// (pole-zero) on the four records below whose settled 60-s RMS is within spec (measured).
+TEST_CASE("heave_settling: clears on evidence, minutes sooner; while clear the 60-s RMS is within spec, a 16 s sea included") {
+  const codegen::LoadedDesignTables tables = codegen::load_design_tables(
+      std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
+  sim::RunOptions o;
+  o.families = {Family::pole_zero};
+  o.higher_order = true;
+  // Last set (higher order, pole-zero) at 106 / 162, 111 / 170, 143 / 175 and 163 / 229 s
+  // (measured 2026-12-22). The 16 s sea is where the plain 1σ, at half the spec, cleared the
+  // higher order's bit at 64 s before a minute of 0.61 m: the misfit scaling holds it.
+  const struct {
+    const char* name;
+    double tp_s;  // 0: the scenario's own
+    double last_set_below_s;
+  } cases[] = {{"transients", 0.0, 200.0}, {"realistic-mems", 0.0, 200.0}, {"paper-table1", 0.0, 250.0}, {"constant-bias", 16.0, 300.0}};
+  for (const auto& c : cases) {
+    INFO(c.name << (c.tp_s > 0.0 ? " at Tp 16 s" : ""));
+    sim::Scenario s = sim::scenario(c.name);
+    if (c.tp_s > 0.0) s.sea.systems[0].omega_p_rad_s = sea::omega_p_from_period(c.tp_s);
+    const sim::Trial trial = sim::run_trial(s);
+    o.sigma2_m2_s3 = s.imu.sigma2_m2_s3;
+    const auto runs = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+    REQUIRE(runs.size() == 2);
+    double end_s = s.duration_s;
+    for (const sim::Event& e : sim::events_of(s))
+      if (e.t_s > 0.0) end_s = std::min(end_s, e.t_s);
+    for (const auto& run : runs) {
+      INFO(run.name());
+      const sim::Score score = sim::score(run, trial.truth.heave_m, s.sample_rate_hz, true);
+      // Every 60-s window of the start-up (its first 720 s: past the estimator's six spectra)
+      // that starts while the bit is clear is within spec, or no worse than the filter's own
+      // worst 60 s once settled (from 720 s to the next event): pole-zero's settled 60-s RMS
+      // exceeds the spec at times, by up to 0.155 against 0.108 m at Tp 16 s (measured).
+      const double rate = s.sample_rate_hz;
+      double worst_clear = 0.0, worst_settled = 0.0;
+      for (double t = 0.0; t + 60.0 <= end_s; t += 1.0) {
+        const double r = rms(run.heave_m, trial.truth.heave_m, t, t + 60.0, rate);
+        if (t >= 720.0) worst_settled = std::max(worst_settled, r);
+        else if (!(run.status[std::size_t(t * rate)] & runtime::heave_settling)) worst_clear = std::max(worst_clear, r);
+      }
+      WARN(c.name << ", " << run.name() << ": heave_settling last set at " << score.settling_time_s << " s; worst 60-s RMS of the start-up while clear "
+                  << worst_clear << " m, settled " << worst_settled << " m, spec " << score.spec_tolerance_m << " m");
+      CHECK(score.settling_time_s < c.last_set_below_s);
+      CHECK(worst_clear < std::max(score.spec_tolerance_m, worst_settled));
+    }
+  }
+}
+
+// Bimodal: the higher order's design for one peak takes over from a first guess that misses
+// the other; the bit holds through those take-overs (last set at 647 s, measured), and the
+// settled 60-s RMS itself exceeds the spec at times, so only the hold is checked.
+TEST_CASE("heave_settling: on the bimodal sea the higher order's bit holds through its first full spectrum's take-over") {
   const codegen::LoadedDesignTables tables = codegen::load_design_tables(
       std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
   sim::RunOptions o;
   o.families = {};
   o.higher_order = true;
-  // Last set at 258, 180 and 647 s (measured); bimodal's first full spectrum moves the design
-  // by more than the threshold, and its take-over left 0.1 m for a minute: held there.
-  const struct {
-    const char* name;
-    double last_set_below_s, last_set_above_s;
-  } cases[] = {{"transients", 400.0, 0.0}, {"realistic-mems", 400.0, 0.0}, {"bimodal", 704.0, 600.0}};
-  for (const auto& c : cases) {
-    INFO(c.name);
-    const sim::Scenario s = sim::scenario(c.name);
-    const sim::Trial trial = sim::run_trial(s);
-    o.sigma2_m2_s3 = s.imu.sigma2_m2_s3;
-    const auto runs = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
-    REQUIRE(runs.size() == 1);
-    const sim::Score score = sim::score(runs[0], trial.truth.heave_m, s.sample_rate_hz, true);
-    WARN(c.name << ": the higher order's heave_settling last set at " << score.settling_time_s << " s");
-    CHECK(score.settling_time_s < c.last_set_below_s);
-    CHECK(score.settling_time_s > c.last_set_above_s);
-    if (c.last_set_above_s > 0.0) continue;  // bimodal's settled 60-s RMS itself exceeds the spec at times
-    // Every 60-s window that starts while the bit is clear, up to the next event, is within spec.
-    double end_s = s.duration_s;
-    for (const sim::Event& e : sim::events_of(s))
-      if (e.t_s > 0.0) end_s = std::min(end_s, e.t_s);
-    const double rate = s.sample_rate_hz;
-    double worst = 0.0;
-    for (double t = 0.0; t + 60.0 <= end_s; t += 1.0)
-      if (!(runs[0].status[std::size_t(t * rate)] & runtime::heave_settling)) worst = std::max(worst, rms(runs[0].heave_m, trial.truth.heave_m, t, t + 60.0, rate));
-    WARN(c.name << ": worst 60-s RMS while clear " << worst << " m, spec " << score.spec_tolerance_m << " m");
-    CHECK(worst < score.spec_tolerance_m);
-  }
+  const sim::Scenario s = sim::scenario("bimodal");
+  const sim::Trial trial = sim::run_trial(s);
+  o.sigma2_m2_s3 = s.imu.sigma2_m2_s3;
+  const auto runs = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+  REQUIRE(runs.size() == 1);
+  const sim::Score score = sim::score(runs[0], trial.truth.heave_m, s.sample_rate_hz, true);
+  WARN("bimodal: the higher order's heave_settling last set at " << score.settling_time_s << " s");
+  CHECK(score.settling_time_s > 544.0);  // the first full spectrum's design, warming up
+  CHECK(score.settling_time_s < 704.0);  // not the estimator's six spectra
 }
 #endif

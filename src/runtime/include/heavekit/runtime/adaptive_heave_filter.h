@@ -98,6 +98,11 @@ struct AdaptiveOptions {
   // of the shadow's heave less the output's. A take-over that moves it by less leaves the
   // output within spec wherever the family's settled error is within two thirds of it.
   T settling_take_over_fraction = T(0.75);
+  // heave_settling holds while the power-on fit's 1σ in the output, scaled up by the fit's own
+  // misfit where its residual exceeds what its weight assumes, is above this share of the spec
+  // (a 2σ bound on the correction's share). Unscaled, a quarter was needed: on a 16 s sea the
+  // plain 1σ read 2.5 cm over a minute of 0.61 m error (measured).
+  T settling_firm_fraction = T(0.5);
   bool adapt = true;              // false: keep the design for the sea's defaults (a fixed filter);
                                   // the sea state is still estimated and reported
   // The higher order designs for the lowest significant spectral peak (PeakChoice): on a
@@ -267,6 +272,7 @@ class AdaptiveHeaveFilter {
       const T d = next.heave_m - out.heave_m;  // what the take-over will move the output by
       if (std::isfinite(d)) take_over_ms_m2_ += take_over_alpha_ * (d * d - take_over_ms_m2_);
       shadow_left_ -= T(1);
+      if (shadow_unsettled_left_ > T(0)) shadow_unsettled_left_ -= T(1);
       if (shadow_left_ < fade_samples_) {  // fading over, linearly
         const T w = T(1) - shadow_left_ / fade_samples_;
         out = {out.heave_m + w * (next.heave_m - out.heave_m), out.heave_rate_m_s + w * (next.heave_rate_m_s - out.heave_rate_m_s)};
@@ -345,8 +351,8 @@ class AdaptiveHeaveFilter {
   // priors a few times the sea's defaults (the fit, not the prior, decides within a minute).
   // out ← out + w (estimate − out), w = trust · v_f / (v_f + v_k): v_f the family's
   // correction's variance, v_k the estimate's (its own and the model's floor). It stops once
-  // w has stayed below 2 % for 5 s, or after power_on_max_s: in software double on an M4F
-  // it is 0.3 M instructions a sample while it runs.
+  // w has stayed below 2 % for 5 s, or after power_on_max_s and its fade (PowerOnOptions):
+  // in software double on an M4F it is 0.3 M instructions a sample while it runs.
   void blend_power_on(HeaveOutput<T>& out, T u, bool good) noexcept {
     const PowerOnEstimate::Estimate e = power_on_.step(double(u), good);
     const double sd = double(corrector_.active() ? corrector_.correction_sd_m() : T(0));
@@ -411,20 +417,25 @@ class AdaptiveHeaveFilter {
   bool power_on_unfirm() const noexcept {
     return !bias_step_episode_ && corrector_.active() && corrector_.correction_sd_m() > firm_limit_m();
   }
+  // For heave_settling: the fit's 1σ scaled by its own misfit (checked_correction_sd_m) within
+  // settling_firm_fraction of the spec. power_on_unfirm() above starts the small-step watch.
+  bool power_on_unsettled() const noexcept {
+    return !bias_step_episode_ && corrector_.active() && corrector_.checked_correction_sd_m() > o_.settling_firm_fraction * spec_m();
+  }
   static constexpr std::size_t max_exact_past_samples = 1u << 14;
   static constexpr T small_step_time_sd_s = T(1);
   static constexpr T small_step_same_s = T(3);            // a step found this near an episode's start is its own
   static constexpr T small_step_young_episode_s = T(40);  // and any found this soon after a step's
 
   // heave_settling. With the transient correction, on the runtime's own evidence: a sea
-  // state estimated (not the defaults) or a calm sea seen, the power-on fit firm (its 1σ in the output below a
-  // quarter of max(5 cm, 5 % Ap)) after at least two wave periods, and no start-up design
-  // still warming up. Without it, the fixed time of settling_cycles/ωc and the estimator's
-  // six spectra.
+  // state estimated (not the defaults) or a calm sea seen, the power-on fit firm (its 1σ in
+  // the output, checked against its misfit, within half of max(5 cm, 5 % Ap)) after at least
+  // two wave periods, and no start-up design warming up whose take-over would move the
+  // output. Without it, the fixed time of settling_cycles/ωc and the estimator's six spectra.
   bool settling(unsigned sea) const noexcept {
     if (!o_.transients.enabled) return (sea & sea_state_settling) || T(samples_since_start_) < settling_samples_;
     if (estimator_.estimates() == 0 && !(sea & sea_state_calm)) return true;  // a calm sea is an answer too
-    if (power_on_unfirm() || (!bias_step_episode_ && corrector_.active() && corrector_.elapsed_s() < T(4) * T(pi) / designed_omega_p_))
+    if (power_on_unsettled() || (!bias_step_episode_ && corrector_.active() && corrector_.elapsed_s() < T(4) * T(pi) / designed_omega_p_))
       return true;
     // A start-up design warming up (the higher order's) whose take-over would move the output
     // (settling_take_over_fraction): on the first full spectrum it left 0.1 m for a minute on
@@ -433,7 +444,13 @@ class AdaptiveHeaveFilter {
     // estimator's six spectra (704 s) on every sea. Not a jumped design's warm-up in a family
     // that otherwise retunes: the design in use serves meanwhile (held, pole-zero's bit cleared
     // at 634 s on `transients`, not 205 s).
-    return shadow_left_ > T(0) && estimator_settling_ && shadow_always() && take_over_ms_m2_ > take_over_limit_m2();
+    // Only once the shadow has run a slowest time constant of its design (or all its warm-up):
+    // before that the difference is mostly the shadow's own retune transient, not the output's
+    // error. On constant-bias it rose to 0.064–0.076 m 15–30 s into a warm-up and was 0.01 m at
+    // the take-over, on paper-table1 to 0.16 m (0.10 m 40 s in, 0.07 m a time constant in), and
+    // it held the bit for 6–45 s long after power-on (measured).
+    return shadow_left_ > T(0) && !(shadow_unsettled_left_ > T(0)) && estimator_settling_ && shadow_always() &&
+           take_over_ms_m2_ > take_over_limit_m2();
   }
 
   T take_over_limit_m2() const noexcept {
@@ -506,8 +523,9 @@ class AdaptiveHeaveFilter {
       // After a jump the design in use costs more than a new one's transient: a short warm-up.
       const T constants = jumped(omega_p, amplitude, designed_omega_p_, designed_amplitude_) ? o_.jump_warm_up_time_constants
                                                                                               : o_.warm_up_time_constants;
-      shadow_left_ = std::fmin(constants * slowest_time_constant_s(looked_up.design), o_.warm_up_max_s) *
-                         o_.sample_rate_hz + fade_samples_;
+      const T warm_up_s = std::fmin(constants * slowest_time_constant_s(looked_up.design), o_.warm_up_max_s);
+      shadow_left_ = warm_up_s * o_.sample_rate_hz + fade_samples_;
+      shadow_unsettled_left_ = std::fmin(slowest_time_constant_s(looked_up.design), warm_up_s) * o_.sample_rate_hz;
       return;
     }
     if (o_.bumpless) {
@@ -561,6 +579,7 @@ class AdaptiveHeaveFilter {
   FilterDesign<T> shadow_design_;
   FilterCoefficients<T> shadow_coefficients_;
   T shadow_omega_p_ = T(0), shadow_amplitude_ = T(0), shadow_left_ = T(0), fade_samples_ = T(1);
+  T shadow_unsettled_left_ = T(0);  // samples until the shadow's difference from the output is evidence
   unsigned shadow_status_ = lookup_ok;
   bool pending_ = false, estimator_settling_ = true;
   T pending_omega_p_ = T(0), pending_amplitude_ = T(0);

@@ -8,7 +8,7 @@
 // (0.9 m RMS over the first 10 s of the transients record through the corrected higher
 // order, against 0.24 m from this estimate, measured). The family's output blends from it to
 // its own by their variances (AdaptiveHeaveFilter::blend_power_on), and it stops within
-// max_s. No heap, no exceptions; in double whatever the filter's type.
+// max_s + fade_s. No heap, no exceptions; in double whatever the filter's type.
 #include <cmath>
 #include <cstddef>
 
@@ -25,7 +25,10 @@ struct PowerOnOptions {
   double omega_p_rad_s = 0.63, amplitude_m = 1.0, gamma = 3.3;  // the default sea
   double bias_prior_m_s2 = 0.05;
   double bias_walk_m2_s5 = 1e-10;
-  double max_s = 120.0;            // it stops by then at the latest
+  // From max_s its trust falls linearly to 0 over fade_s, and then it stops. Cut at max_s,
+  // a family it still held (weight 0.9) stepped by its own error within one sample:
+  // pole-zero by 0.39 m on paper-table1 at 120 s (measured).
+  double max_s = 120.0, fade_s = 20.0;
   // The model's check: the innovations' mean square over consistency_s, as a multiple of
   // their predicted variance. At consistent_ratio the estimate's weight starts to fall; at
   // twice that it is 0: a sea far from the default (a 20-s swell under a model at 10 s) is
@@ -95,7 +98,9 @@ class PowerOnEstimate {
     e.heave_var_m2 = std::fmax(v, 0.0) * std::fmax(1.0, ratio_);  // a model the innovations disown counts for less
     const double too_big = 2.0 - ratio_ / o_.consistent_ratio, too_small = 2.0 * ratio_ * o_.consistent_ratio - 1.0;
     e.trust = std::fmin(1.0, std::fmax(0.0, std::fmin(too_big, too_small)));
-    if (++samples_ > std::size_t(o_.max_s * o_.sample_rate_hz) || !std::isfinite(e.heave_m) || !std::isfinite(e.heave_rate_m_s)) {
+    const double left_s = o_.max_s + o_.fade_s - double(samples_) / o_.sample_rate_hz;
+    if (left_s < o_.fade_s) e.trust *= std::fmax(0.0, left_s / o_.fade_s);
+    if (++samples_ > std::size_t((o_.max_s + o_.fade_s) * o_.sample_rate_hz) || !std::isfinite(e.heave_m) || !std::isfinite(e.heave_rate_m_s)) {
       running_ = false;
       e.trust = 0.0;
     }

@@ -495,9 +495,6 @@ class SeaStateEstimator {
     const T lm = std::log(c.m0_ratio), lf = std::log(c.frequency_ratio);
     const T sm = std::fmax(std::sqrt(recent_m0_var_), o_.recent_floor_m0), sf = std::fmax(std::sqrt(recent_frequency_var_), o_.recent_floor_frequency);
     const bool learnt = recent_checks_ >= o_.recent_learn_checks;
-#ifdef HK_ZDEBUG
-    HK_ZDEBUG(double(count_) * double(dt_), double(lm / sm), double(lf / sf), learnt);
-#endif
     if (learnt && (std::fabs(lm) > o_.recent_sigmas * sm || lf > o_.recent_sigmas_frequency_up * sf ||
                    -lf > o_.recent_sigmas_frequency_down * sf))
       return true;

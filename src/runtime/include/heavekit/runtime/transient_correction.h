@@ -93,6 +93,7 @@ class TransientCorrector {
       for (int j = 0; j < K; ++j) gram_[k][j] = 0.0;
       moment_[k] = 0.0;
     }
+    response_square_ = 0.0, updates_ = 0, misfit_ratio_ = 1.0;
     const T tau = slowest_time_constant_s > T(0) ? slowest_time_constant_s : T(100);
     episode_samples_ = std::size_t(std::fmin(std::fmax(o_.episode_time_constants * tau, o_.episode_min_s), o_.episode_max_s) * rate_hz_);
     for (auto& z : lowpass_state_[K]) z[0] = z[1] = 0.0;
@@ -136,6 +137,8 @@ class TransientCorrector {
         for (int j = 0; j < K; ++j) gram_[k][j] += lp[k] * lp[j];
         moment_[k] += lp[k] * lp[K];
       }
+      response_square_ += lp[K] * lp[K];
+      ++updates_;
       refit(filter, phi, wave_variance_m2 * o_.residual_wave_fraction * o_.residual_wave_fraction, omega_p);
     }
     if (n_ >= episode_samples_) {
@@ -164,6 +167,11 @@ class TransientCorrector {
   bool active() const noexcept { return active_; }
   // 1σ of the correction now in the output [m]: how far the fit may still be off.
   T correction_sd_m() const noexcept { return active_ ? correction_sd_m_ : T(0); }
+  // The same, scaled by the fit's own misfit where its residual exceeds the wave the weight
+  // assumes (the least-squares σ² estimated from the residual): what heave_settling trusts.
+  // On a sea far from the fit's notches the wave leaks into it, and the plain 1σ read under
+  // 2.5 cm while the error was 0.6 m (`constant-bias --tp 16`, measured).
+  T checked_correction_sd_m() const noexcept { return active_ ? T(double(correction_sd_m_) * std::sqrt(misfit_ratio_)) : T(0); }
   T bias_m_s2() const noexcept { return bias_base_ + (active_ ? theta_[0] : T(0)); }
   T elapsed_s() const noexcept { return T(n_) / rate_hz_; }
 
@@ -254,6 +262,14 @@ class TransientCorrector {
     }
     fold(filter, theta);
     correction_sd_m_ = T(std::sqrt(variance));
+    // The residual's mean square against the variance the weight assumes (a reduced χ²): the
+    // sum of squares from the normal equations, Σy² − 2 θ̂ᵀg + θ̂ᵀGθ̂.
+    double rss = response_square_;
+    for (int k = 0; k < K; ++k) {
+      rss -= 2.0 * x[k] * moment_[k];
+      for (int j = 0; j < K; ++j) rss += x[k] * gram_[k][j] * x[j];
+    }
+    misfit_ratio_ = std::fmax(1.0, std::fmax(rss, 0.0) / (double(updates_) * std::fmax(double(wave_variance_m2), 1e-12)));
   }
 
   struct Biquad {
@@ -273,6 +289,8 @@ class TransientCorrector {
   T bias_base_ = T(0);
   T correction_sd_m_ = T(0);
   double gram_[K][K] = {}, moment_[K] = {}, prior_[K] = {}, precision_[K] = {};
+  double response_square_ = 0.0, misfit_ratio_ = 1.0;  // Σ y², and the reduced χ² of the fit (≥ 1)
+  std::size_t updates_ = 0;
 };
 
 }  // namespace heavekit::runtime
