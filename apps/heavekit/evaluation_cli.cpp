@@ -206,6 +206,8 @@ namespace {
 bool limit_holds(const nlohmann::json& report) {
   return report.contains("causal_limit") && report["causal_limit"]["check"].value("status", "") != "failed";
 }
+// A report's number, or null where there is none to give (JSON has no NaN).
+nlohmann::json finite_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
 }  // namespace
 
 void add_realized_limit(nlohmann::json& report, const limit::LimitOptions& options, const std::vector<double>& motion,
@@ -215,7 +217,7 @@ void add_realized_limit(nlohmann::json& report, const limit::LimitOptions& optio
   const sim::RealizedLimit r =
       sim::realized_limit(options, motion, heave, rate, report["fixed_window_s"][0].get<double>(), report["fixed_window_s"][1].get<double>(),
                           sim::RealizedLimitOptions{}, remove_reference_mean);
-  auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+  const auto number = finite_or_null;
   const double realized = r.realized_limit_m();
   report["causal_limit"]["realized"] = {
       {"rms_fixed_window_m", number(realized)},
@@ -299,11 +301,11 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
   for (const auto& r : runs) {
     nlohmann::json& f = report["filters"][r.name()];
     const double fixed = sim::rms_over(r.heave_m, reference, rate, window, remove_reference_mean);
-    f["rms_fixed_window_m"] = std::isfinite(fixed) ? nlohmann::json(fixed) : nlohmann::json();
+    f["rms_fixed_window_m"] = finite_or_null(fixed);
     const double within = sim::within_spec_share_over(r.heave_m, reference, rate, window, remove_reference_mean);
-    f["within_spec_fixed_window_pct"] = std::isfinite(within) ? nlohmann::json(100.0 * within) : nlohmann::json();
+    f["within_spec_fixed_window_pct"] = finite_or_null(100.0 * within);
     f["events"] = nlohmann::json::array();
-    auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+    const auto number = finite_or_null;
     for (const sim::EventScore& e : sim::score_events(r.heave_m, reference, rate, events, remove_reference_mean))
       f["events"].push_back({{"kind", e.event.kind},
                              {"t_s", e.event.t_s},
@@ -316,7 +318,7 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
     nlohmann::json& f = report["filters"][r.name()];
     if (r.delayed.empty()) continue;
     f["delayed"] = nlohmann::json::array();
-    auto number = [](bool ok, double x) { return ok && std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+    auto number = [](bool ok, double x) { return ok ? finite_or_null(x) : nlohmann::json(); };
     for (const sim::DelayedRun& d : r.delayed) {
       const sim::DelayedScore s = sim::score_delayed(d, reference, rate, remove_reference_mean);
       const double fixed = sim::rms_over_produced(d.heave_m, reference, rate, window, remove_reference_mean);
