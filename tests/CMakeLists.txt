@@ -10,7 +10,9 @@ function(heavekit_test name)
   target_compile_definitions(${name} PRIVATE
     HEAVEKIT_BINARY="$<TARGET_FILE:heavekit>"
     HEAVEKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+  # -w NoTests: a name CTest cannot pass to Catch (a ";" splits it) fails instead of matching
+  # nothing and passing; 18 test cases ran under no CTest entry until 2026-12-22.
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests)
 endfunction()
 
 heavekit_test(polynomial_test)

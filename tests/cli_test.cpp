@@ -239,7 +239,7 @@ TEST_CASE("limit --bias-walk and --scale-error: the sensor's slow errors raise t
   }
 }
 
-TEST_CASE("limit: a check that fails exits 3 and says why on stderr; the default band follows the peak") {
+TEST_CASE("limit: a check that fails exits 3 and says why on stderr - the default band follows the peak") {
   // A sharp band edge at 0.8 ωp, untapered: the cepstrum cannot resolve it (limit/wiener.h).
   const auto failed = run_cli("limit --hs 4 --omega-p 0.2513 --band 0.2,3 --edge-taper 0 --sigma2 1.73e-7 --json");
   CHECK(failed.exit_code == 3);

@@ -199,7 +199,7 @@ TEST_CASE("24 hours of faults: never NaN, never unbounded, each fault flagged, e
   CHECK(reached < 1800.0);
 }
 
-TEST_CASE("float over 24 hours: no drift, no limit cycle; the error statistics of the first and last hours agree") {
+TEST_CASE("float over 24 hours: no drift, no limit cycle - the error statistics of the first and last hours agree") {
   sim::Scenario s = long_record();
   s.changes.clear();
   s.seed = 5;

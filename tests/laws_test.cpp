@@ -21,7 +21,7 @@ const double kRatios[] = {0.01, 0.127, 0.5, 0.9};
 const double kOmegaP[] = {0.2, 0.63, 2.0};
 }  // namespace
 
-TEST_CASE("(7) exact form equals the transfer function's error; its asymptote converges at fourth order") {
+TEST_CASE("(7) exact form equals the transfer function's error - its asymptote converges at fourth order") {
   for (double wp : kOmegaP)
     for (double r : kRatios) {
       const double e = relative_error(transfer_function(StandardFilter{r * wp}), wp);
@@ -60,7 +60,7 @@ TEST_CASE("(12) approaches the optimum of the exact cost only as ωc/ωp → 0")
   CHECK(rel_diff(standard_optimal_cutoff(0.2, 0.1, 1e-2), exact_optimum(0.2, 0.1, 1e-2)) > 0.1);
 }
 
-TEST_CASE("(4) is the bias-step response of H; the stated T is the damped period, not a time constant") {
+TEST_CASE("(4) is the bias-step response of H - the stated T is the damped period, not a time constant") {
   for (double wc : {0.02, 0.3}) {
     const auto h = transfer_function(StandardFilter{wc});
     std::vector<double> t;
@@ -79,7 +79,7 @@ TEST_CASE("(4) is the bias-step response of H; the stated T is the damped period
   }
 }
 
-TEST_CASE("(16)-(18) equal the transfer function's error; (19), (20) solve it, and agree with Newton") {
+TEST_CASE("(16)-(18) equal the transfer function's error - (19), (20) solve it, and agree with Newton") {
   for (double wp : kOmegaP)
     for (double r : kRatios) {
       INFO("wp " << wp << " ratio " << r);
@@ -133,7 +133,7 @@ TEST_CASE("the error scale factor R: fixed point converges to a value in (0, 1) 
   }
 }
 
-TEST_CASE("(24), (25) against the transfer function; printed (26) disagrees, the corrected form agrees") {
+TEST_CASE("(24), (25) against the transfer function - printed (26) disagrees, the corrected form agrees") {
   for (double wp : kOmegaP)
     for (double r : kRatios) {
       INFO("wp " << wp << " ratio " << r);
@@ -151,7 +151,7 @@ TEST_CASE("(24), (25) against the transfer function; printed (26) disagrees, the
   CHECK(rel_diff(zd_min_error_as_printed(0.001, 1.0), zd_min_error_corrected(0.001, 1.0)) < 1e-6);
 }
 
-TEST_CASE("(27) is exact at a = 2√2 ωc, nine times (10); at the exact a_opt it is only asymptotic") {
+TEST_CASE("(27) is exact at a = 2√2 ωc, nine times (10) - at the exact a_opt it is only asymptotic") {
   for (double wc : {0.01, 0.1, 1.0}) {
     CHECK(rel_diff(zd_noise_variance(wc, 1e-4), zd_noise_variance_numeric(wc, 2 * std::sqrt(2.0) * wc, 1e-4)) < 1e-12);
     CHECK(zd_noise_variance(wc, 1.0) / standard_noise_variance(wc, 1.0) == Approx(9.0).epsilon(1e-14));

@@ -61,7 +61,7 @@ TEST_CASE("non-causal ≤ delayed ≤ causal, the delayed error falls with the d
   CHECK(rel_diff(limit::causal_limit(o).noncausal_rms_m, 0.00170) < 3e-3);
 }
 
-TEST_CASE("the FIR check: longer filters approach the limit from above; a ramp costs more at finite length") {
+TEST_CASE("the FIR check: longer filters approach the limit from above - a ramp costs more at finite length") {
   limit::LimitOptions o = paper_sea(1e-6);
   o.fir_taps = o.fir_taps_max = 4000;
   const auto short_fir = limit::causal_limit(o);
@@ -184,7 +184,7 @@ TEST_CASE("the default band follows the peak: the issue's long swell gets the fi
 #endif
 
 #ifndef HEAVEKIT_SANITIZED  // 2^21-2^23 grids and 16 000-tap FIRs: tens of seconds under ASan
-TEST_CASE("a sharp band edge near the peak fails the check; the taper mends it") {
+TEST_CASE("a sharp band edge near the peak fails the check - the taper mends it") {
   // The issue's case: the band 0.2-3 rad/s cuts at 0.8 ωp. Untapered, the cepstrum cannot
   // resolve the cut and the limit lands 10 % above a causal FIR: the check must say so.
   const limit::LimitResult sharp = limit::causal_limit(long_swell(0.2, 3.0, 0.0));

@@ -81,7 +81,7 @@ TEST_CASE("simulate at 5 Hz: the limit, its realization at 5 Hz and the power-on
 // The observer and the higher order carry Family::standard as a placeholder: neither may be
 // taken for the standard filter (the observer was: "standard 894 % of standard"), and the
 // text report lists the observer as the JSON does. --fixed holds the observer's model too.
-TEST_CASE("simulate with the observer: its row in the text report, percentages of the real standard filter, --fixed holds its model; delayed errors under --no-limit") {
+TEST_CASE("simulate with the observer: its row in the text report, percentages of the real standard filter, --fixed holds its model - delayed errors under --no-limit") {
   const auto text = run_cli("simulate --scenario wind-sea --duration 900 --filters standard,observer --delay 5 --no-limit", source);
   REQUIRE(text.exit_code == 0);
   CHECK_THAT(text.out, Catch::Contains("\nobserver "));
@@ -291,7 +291,7 @@ TEST_CASE("simulate --delay: each filter's delayed heave in the JSON against its
   std::remove(csv.c_str());
 }
 
-TEST_CASE("simulate checks its limit (JSON causal_limit.check); a failed check prints no multiples of it") {
+TEST_CASE("simulate checks its limit (JSON causal_limit.check) - a failed check prints no multiples of it") {
   const auto r = run_cli("simulate --scenario constant-bias --filters pole-zero --json", HEAVEKIT_SOURCE_DIR);
   REQUIRE(r.exit_code == 0);
   nlohmann::json j = nlohmann::json::parse(r.out);

@@ -184,7 +184,7 @@ TEST_CASE("IMU after eq. (1): gravity and scale, per-sample noise σn²·fs, bia
   CHECK_THAT(bad.validate(), Catch::Contains("imu.sigma2_m2_s3"));
 }
 
-TEST_CASE("scenarios: every name builds and validates; unknown names and bad fields are named") {
+TEST_CASE("scenarios: every name builds and validates - unknown names and bad fields are named") {
   for (const auto& name : sim::scenario_names()) {
     INFO(name);
     CHECK(sim::scenario(name).validate().empty());
@@ -238,7 +238,7 @@ TEST_CASE("fixed designs come from the generated tables: the compiled header and
   }
 }
 
-TEST_CASE("paper-table1: pole-zero at most 50 % of the standard filter's RMS; every correction beats the standard") {
+TEST_CASE("paper-table1: pole-zero at most 50 % of the standard filter's RMS - every correction beats the standard") {
   const auto r = run_scenario("paper-table1");
   check_sane(r);
   const double standard = r.of(Family::standard).rms_m;
@@ -270,7 +270,7 @@ TEST_CASE("long swell (20 s) and short wind sea (5 s): ωp and Ap estimated with
   }
 }
 
-TEST_CASE("bimodal sea: single-frequency phase corrections lose; lead-lag falls behind the standard filter") {
+TEST_CASE("bimodal sea: single-frequency phase corrections lose - lead-lag falls behind the standard filter") {
   const auto r = run_scenario("bimodal");
   check_sane(r);
   // Documented in docs/simulation.md: the lead-lag filter corrects the phase at one
@@ -312,18 +312,35 @@ TEST_CASE("calm sea: no runaway, calm reported, the output within 5 cm almost al
   }
 }
 
-TEST_CASE("constant-bias (issue 7's record): after settling, standard ≤ 4 % of Hs and pole-zero ≤ 1.8 %; from start, the turn-on transient dominates") {
+// Until 2026-12-22 this test's name held a ';', which CMake splits: CTest ran two filters
+// that matched nothing, and it passed without running. Its last two claims dated from before
+// the transient correction (from the first sample the turn-on transient dominates; pole-zero
+// settling past 300 s) and had not held since; they are now made of the runtime without it.
+TEST_CASE("constant-bias (issue 7's record): after settling, standard ≤ 4 % of Hs and pole-zero ≤ 1.8 % - the turn-on transient dominates from the start without the correction, and not with it") {
   const auto r = run_scenario("constant-bias");
   check_sane(r);
   const double hs = sim::heave_truth(r.scenario.sea, r.scenario.vessel, r.scenario.band_low_rad_s(), r.scenario.band_high_rad_s()).hs_m;
   CHECK(hs == Approx(6.0).epsilon(0.03));
   CHECK(r.of(Family::standard).rms_m <= 0.04 * hs);
   CHECK(r.of(Family::pole_zero).rms_m <= 0.018 * hs);
-  // Scored from the first sample the step answer Δb·H(s)/s is most of the error (docs/laws.md).
-  for (const auto& s : r.scores) CHECK(s.rms_from_start_m > 5.0 * s.rms_m);
-  // ... and the runtime says so: settling until the first sea-state estimate, and beyond
-  // that only while the drift monitor sees the transient.
-  CHECK(r.of(Family::pole_zero).settling_time_s > 300.0);
+  sim::RunOptions o;
+  o.sigma2_m2_s3 = r.scenario.imu.sigma2_m2_s3;
+  o.transient_correction = false;
+  const auto uncorrected = sim::run_filters(json_tables().view(), r.trial.accelerometer_m_s2, r.scenario.sample_rate_hz, o);
+  REQUIRE(uncorrected.size() == r.runs.size());
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    INFO(json_name(r.runs[i].family));
+    const sim::Score before = sim::score(uncorrected[i], r.trial.truth.heave_m, r.scenario.sample_rate_hz);
+    // Without it, scored from the first sample, the step answer Δb·H(s)/s is most of the
+    // error (docs/laws.md), and the runtime says so: settling past the first estimate.
+    CHECK(before.rms_from_start_m > 5.0 * before.rms_m);
+    CHECK(before.settling_time_s > 300.0);
+    // With it, the record from the first sample is within twice the settled error, and five
+    // times better than without (measured 2026-12-22: 1.01-1.37x the settled error; 0.09-0.18
+    // m against 3.0-5.6 m without, where it is 32-61x the settled error).
+    CHECK(r.scores[i].rms_from_start_m < 2.0 * r.scores[i].rms_m);
+    CHECK(r.scores[i].rms_from_start_m < 0.2 * before.rms_from_start_m);
+  }
 }
 
 TEST_CASE("realistic-mems: the drift-aware tables keep the adaptive pole-zero filter within max(5 cm, 5 %) ≥ 95 % of the time at Tp 5-10 s") {
@@ -343,7 +360,7 @@ TEST_CASE("realistic-mems: the drift-aware tables keep the adaptive pole-zero fi
   }
 }
 
-TEST_CASE("realistic-fog: a navigation-grade IMU; every correction beats the standard filter, pole-zero within spec ≥ 99 %") {
+TEST_CASE("realistic-fog: a navigation-grade IMU - every correction beats the standard filter, pole-zero within spec ≥ 99 %") {
   const auto r = run_scenario("realistic-fog");
   check_sane(r);
   for (Family f : {Family::lead_lag, Family::zero_displacement, Family::pole_zero}) CHECK(r.of(f).rms_m < r.of(Family::standard).rms_m);

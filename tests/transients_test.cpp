@@ -161,7 +161,7 @@ TEST_CASE("transients scenario: pole-zero and the higher order in spec within mi
 // of abandoning each one (it stayed on its calm design for 380 s, at 0.82 m RMS over the
 // change and the 600 s after), and pole-zero warms a jumped design up in the shadow instead
 // of retuning (0.31 m RMS before). No bias step is declared in either.
-TEST_CASE("changing seas: followed from the newest half window; a calm sea growing to Hs 8 m in a minute costs decimetres, not metres") {
+TEST_CASE("changing seas: followed from the newest half window - a calm sea growing to Hs 8 m in a minute costs decimetres, not metres") {
   const codegen::LoadedDesignTables tables = codegen::load_design_tables(
       std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
   sim::RunOptions o;
@@ -245,8 +245,8 @@ TEST_CASE("a slow ramp in bias: no run of false steps, no error the ramp alone w
 // would move the output by ¾ of it, counted from a slowest time constant into the warm-up.
 // Before 2026-12-22: a quarter of the spec and the plain 1σ, and every moment of a warm-up;
 // the bits were last set at 258, 180, 593 and 237 s (higher order) and 205, 211, 215 and 264 s
-// (pole-zero) on the four records below whose settled 60-s RMS is within spec (measured).
-TEST_CASE("heave_settling: clears on evidence, minutes sooner; while clear the 60-s RMS is within spec, a 16 s sea included") {
+// (pole-zero) on the four records below (measured).
+TEST_CASE("heave_settling: clears on evidence, minutes sooner - while clear the 60-s RMS is within spec, a 16 s sea included") {
   const codegen::LoadedDesignTables tables = codegen::load_design_tables(
       std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
   sim::RunOptions o;

@@ -50,9 +50,17 @@ struct SmallStepWatchOptions {
   // after it), and by early_lag_s its wave has turned.
   double early_lag_s = 8.0;
   double early_sigmas = 8.0;
+  // The test's raw gate (InnovationStepOptions::raw_gate) at 5.5, not 8: a calm sea (Hs
+  // 0.3 m, Tp 8 s) growing to Hs 8 m, Tp 11 s within 60 s read as a −0.05 m/s² step 15 s in,
+  // its innovations' 8-s mean square 6.0–7.5× their 120-s one, and left 4.4 m of error
+  // (measured 2026-12-22). The growth is at the new swell's low frequencies, where the
+  // acceleration's spread (growth_gate) had risen only 1.7×. Real steps were found at 2.8–4.7×
+  // (50 records, +0.02 and −0.01 m/s²); those above 5.5× are now left to the bias-step
+  // detector: the +0.02 m/s² steps' median peak rose from 1.16 to 1.31 m (pole-zero).
   InnovationStepOptions test = [] {
     InnovationStepOptions t;
     t.gate_on_residual = true;
+    t.raw_gate = 5.5;
     return t;
   }();
 };
