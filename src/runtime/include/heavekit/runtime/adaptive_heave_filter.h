@@ -272,7 +272,6 @@ class AdaptiveHeaveFilter {
       const T d = next.heave_m - out.heave_m;  // what the take-over will move the output by
       if (std::isfinite(d)) take_over_ms_m2_ += take_over_alpha_ * (d * d - take_over_ms_m2_);
       shadow_left_ -= T(1);
-      if (shadow_unsettled_left_ > T(0)) shadow_unsettled_left_ -= T(1);
       if (shadow_left_ < fade_samples_) {  // fading over, linearly
         const T w = T(1) - shadow_left_ / fade_samples_;
         out = {out.heave_m + w * (next.heave_m - out.heave_m), out.heave_rate_m_s + w * (next.heave_rate_m_s - out.heave_rate_m_s)};
@@ -414,14 +413,13 @@ class AdaptiveHeaveFilter {
 
   bool bias_step_correcting() const noexcept { return corrector_.active() && bias_step_episode_; }
   // The power-on fit still beyond its firm limit: its bias is not yet an answer.
-  bool power_on_unfirm() const noexcept {
-    return !bias_step_episode_ && corrector_.active() && corrector_.correction_sd_m() > firm_limit_m();
-  }
+  bool power_on_unfirm() const noexcept { return power_on_fit_over(corrector_.correction_sd_m(), firm_limit_m()); }
   // For heave_settling: the fit's 1σ scaled by its own misfit (checked_correction_sd_m) within
   // settling_firm_fraction of the spec. power_on_unfirm() above starts the small-step watch.
   bool power_on_unsettled() const noexcept {
-    return !bias_step_episode_ && corrector_.active() && corrector_.checked_correction_sd_m() > o_.settling_firm_fraction * spec_m();
+    return power_on_fit_over(corrector_.checked_correction_sd_m(), o_.settling_firm_fraction * spec_m());
   }
+  bool power_on_fit_over(T sd_m, T limit_m) const noexcept { return !bias_step_episode_ && corrector_.active() && sd_m > limit_m; }
   static constexpr std::size_t max_exact_past_samples = 1u << 14;
   static constexpr T small_step_time_sd_s = T(1);
   static constexpr T small_step_same_s = T(3);            // a step found this near an episode's start is its own
@@ -449,7 +447,7 @@ class AdaptiveHeaveFilter {
     // error. On constant-bias it rose to 0.064–0.076 m 15–30 s into a warm-up and was 0.01 m at
     // the take-over, on paper-table1 to 0.16 m (0.10 m 40 s in, 0.07 m a time constant in), and
     // it held the bit for 6–45 s long after power-on (measured).
-    return shadow_left_ > T(0) && !(shadow_unsettled_left_ > T(0)) && estimator_settling_ && shadow_always() &&
+    return shadow_left_ > T(0) && shadow_left_ <= shadow_evidence_left_ && estimator_settling_ && shadow_always() &&
            take_over_ms_m2_ > take_over_limit_m2();
   }
 
@@ -525,7 +523,7 @@ class AdaptiveHeaveFilter {
                                                                                               : o_.warm_up_time_constants;
       const T warm_up_s = std::fmin(constants * slowest_time_constant_s(looked_up.design), o_.warm_up_max_s);
       shadow_left_ = warm_up_s * o_.sample_rate_hz + fade_samples_;
-      shadow_unsettled_left_ = std::fmin(slowest_time_constant_s(looked_up.design), warm_up_s) * o_.sample_rate_hz;
+      shadow_evidence_left_ = shadow_left_ - std::fmin(slowest_time_constant_s(looked_up.design), warm_up_s) * o_.sample_rate_hz;
       return;
     }
     if (o_.bumpless) {
@@ -579,7 +577,7 @@ class AdaptiveHeaveFilter {
   FilterDesign<T> shadow_design_;
   FilterCoefficients<T> shadow_coefficients_;
   T shadow_omega_p_ = T(0), shadow_amplitude_ = T(0), shadow_left_ = T(0), fade_samples_ = T(1);
-  T shadow_unsettled_left_ = T(0);  // samples until the shadow's difference from the output is evidence
+  T shadow_evidence_left_ = T(0);  // from shadow_left_ at or below this, the shadow's difference from the output is evidence
   unsigned shadow_status_ = lookup_ok;
   bool pending_ = false, estimator_settling_ = true;
   T pending_omega_p_ = T(0), pending_amplitude_ = T(0);

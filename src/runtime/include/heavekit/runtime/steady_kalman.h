@@ -3,7 +3,8 @@
 // apart from its state (iir1's habit):
 //     x⁻ = Φ x;   ν = a − H x⁻;   x = x⁻ + K ν;   heave Cp x, rate Cv x,
 // with Φ lower block triangular (observer_design.h): the products outside the pattern are
-// skipped, and the eigenvalues stay the sections' own when Φ is rounded to float.
+// skipped (by groups of rows, below), and the eigenvalues stay the sections' own when Φ is
+// rounded to float.
 #include <cstddef>
 #include <utility>
 
