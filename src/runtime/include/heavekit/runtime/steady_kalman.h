@@ -15,11 +15,13 @@ namespace heavekit::runtime {
 template <class T, std::size_t n>
 struct SteadyKalman {
   static constexpr std::size_t sea_states = n - 1;  // the bias last
-  // Φ x is summed over groups of `lanes` rows, each group over the columns its rows reach: a
-  // vector register's width where the target has one, else a section (two rows), where the
-  // groups are the pattern itself: 85 of the 169 products.
+  // Φ x is summed over groups of `lanes` rows, each group over the columns its rows reach.
+  // Where the target has 16-byte vectors, four rows: one register of floats, two of doubles
+  // (measured on the 2-core host, BM_ObserverStep: 4 beat 2, 6 and 12 rows in both types;
+  // double 74.5 → 71 ns at 4). Else a section (two rows), where the groups are the pattern
+  // itself: 85 of the 169 products.
 #if defined(__SSE2__) || defined(__ARM_NEON) || defined(__ALTIVEC__)
-  static constexpr std::size_t lanes = 16 / sizeof(T) >= 2 ? 16 / sizeof(T) : 2;
+  static constexpr std::size_t lanes = 4;
 #else
   static constexpr std::size_t lanes = 2;
 #endif
@@ -53,8 +55,7 @@ struct SteadyKalman {
   // and adding one leaves a sum as it is): the same bits. The columns are written out, not
   // looped: GCC's loop vectorizer took such a loop across its columns, with shuffles, at
   // twice the time of the scalar loop; written out, a column of a group is one vector product
-  // and sum (BM_ObserverStep<float> 74 → 60–63 ns on the 2-core host, 2026-12-22; double,
-  // with two lanes, within its noise).
+  // and sum (BM_ObserverStep<float> 74 → 60–63 ns on the 2-core host, 2026-12-22).
   template <std::size_t... group>
   void row_groups(const T (&x)[n], T (&next)[n], std::index_sequence<group...>) const noexcept {
     (row_group<lanes * group>(x, next, std::make_index_sequence<lanes * group + lanes>()), ...);
