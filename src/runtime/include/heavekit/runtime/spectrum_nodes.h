@@ -42,7 +42,12 @@ bool measured_nodes(const SeaStateEstimator<T, N>& estimator, double omega_p, do
   const std::size_t length = estimator.spectrum_window_samples() ? estimator.spectrum_window_samples() : N;
   const double lowest = std::fmax(omega_min_rad_s, 6.0 * pi / (double(length) * dt));
   nodes.low_rad_s = std::fmax(lowest, 0.2 * omega_p);
-  nodes.high_rad_s = std::fmin(6.0, std::fmax(6.0 * omega_p, 3.0));
+  // To 10 ωp (at most 6 rad/s, under the 4-Hz Nyquist's 12.6): the fit sees where the sea
+  // ends, not only its peak and flank. At 6 ωp the simulator's band edge (4.8 ωp) was 1.25×
+  // inside the top node, and the model carried the sea on past it. Over constant-bias seeds
+  // 1–12, × the realized limit: 1.187 → 1.175 on average (8 ωp 1.185, 12 ωp 1.180); the
+  // flume replays unchanged (measured, 2026-12-22).
+  nodes.high_rad_s = std::fmin(6.0, std::fmax(10.0 * omega_p, 3.0));
   if (!(nodes.high_rad_s > 2.0 * nodes.low_rad_s)) return false;
   const auto& S = estimator.acceleration_psd();
   const double noise = sigma2 / pi, a = std::log(nodes.low_rad_s), b = std::log(nodes.high_rad_s);
