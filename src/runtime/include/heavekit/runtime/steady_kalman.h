@@ -38,13 +38,13 @@ struct SteadyKalman {
     T next[n];
     row_groups(x, next, std::make_index_sequence<sea_states / lanes>());
     next[n - 1] = phi_by_column[n - 1][n - 1] * x[n - 1];
-    T innovation = T(0);
-    if (good) {
-      innovation = u;
-      for (std::size_t i = 0; i < n; ++i) innovation -= h[i] * next[i];
-      for (std::size_t i = 0; i < n; ++i) next[i] += k[i] * innovation;
+    if (!good) {
+      for (std::size_t i = 0; i < n; ++i) x[i] = next[i];
+      return T(0);
     }
-    for (std::size_t i = 0; i < n; ++i) x[i] = next[i];
+    T innovation = u;
+    for (std::size_t i = 0; i < n; ++i) innovation -= h[i] * next[i];
+    for (std::size_t i = 0; i < n; ++i) x[i] = next[i] + k[i] * innovation;
     return innovation;
   }
 
