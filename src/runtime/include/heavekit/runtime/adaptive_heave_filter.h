@@ -126,6 +126,7 @@ struct AdaptiveOptions {
   bool power_on_estimate = true;
   T power_on_floor_fraction = T(0.03);
   T power_on_max_s = T(120);
+  T power_on_hold_max_s = T(240);  // the estimate's fade waits, to this, while the family is not ready (blend_power_on)
 };
 
 template <class T>
@@ -148,7 +149,7 @@ class AdaptiveHeaveFilter {
     p.sample_rate_hz = double(o_.sample_rate_hz), p.sigma2 = double(o_.sigma2);
     p.omega_p_rad_s = double(o_.sea.default_omega_p_rad_s), p.amplitude_m = double(o_.sea.default_amplitude_m);
     p.bias_prior_m_s2 = double(o_.transients.bias_prior_m_s2);
-    p.max_s = double(o_.power_on_max_s);
+    p.max_s = double(o_.power_on_max_s), p.hold_max_s = double(o_.power_on_hold_max_s);
     power_on_.configure(p);  // the default sea's model sampled (18 kB of stack on a controller): once, here
     reset();
   }
@@ -350,17 +351,36 @@ class AdaptiveHeaveFilter {
   // priors a few times the sea's defaults (the fit, not the prior, decides within a minute).
   // out ← out + w (estimate − out), w = trust · v_f / (v_f + v_k): v_f the family's
   // correction's variance, v_k the estimate's (its own and the model's floor). It stops once
-  // w has stayed below 2 % for 5 s, or after power_on_max_s and its fade (PowerOnOptions):
+  // w has stayed below 2 % for 5 s, or after power_on_max_s (later while held, below, to
+  // power_on_hold_max_s) and its fade (PowerOnOptions):
   // in software double on an M4F it is 0.3 M instructions a sample while it runs.
   void blend_power_on(HeaveOutput<T>& out, T u, bool good) noexcept {
-    const PowerOnEstimate::Estimate e = power_on_.step(double(u), good);
+    // Its fade waits while the family's own fit is not firm by heave_settling's rule, or while
+    // the family's heave is apart from the estimate's by over settling_take_over_fraction of
+    // the spec (their difference's mean square over a wave period, while the estimate is
+    // trusted): faded at a fixed time it handed the output to a fit that was not there yet.
+    // Pole-zero on paper-table1: its fit's 1σ read 0.04–0.2 m over 100–190 s where its heave
+    // was 0.2–0.46 m off (the start-up retunes leave what the fit does not model), and the
+    // output's first 300 s 0.228 m; held, 0.199 m, and its largest error over 100–300 s 0.44 →
+    // 0.25 m (measured).
+    const bool apart = hand_over_ms_m2_ > double(take_over_limit_m2());
+    const PowerOnEstimate::Estimate e = power_on_.step(double(u), good, power_on_unsettled() || apart);
     const double sd = double(corrector_.active() ? corrector_.correction_sd_m() : T(0));
     const double floor = double(o_.power_on_floor_fraction) * double(designed_amplitude_);
     const double vf = sd * sd, vk = e.heave_var_m2 + floor * floor;
     const double w = vf > 0.0 ? e.trust * vf / (vf + vk) : 0.0;
     if (!(w >= 0.0) || !std::isfinite(e.heave_m)) return power_on_.stop();
+    if (e.trust > 0.5) {
+      const double d = double(out.heave_m) - e.heave_m, a = double(take_over_alpha_);
+      hand_over_ms_m2_ += a * (d * d - hand_over_ms_m2_);
+    }
     out.heave_m += T(w * (e.heave_m - double(out.heave_m)));
     out.heave_rate_m_s += T(w * (e.heave_rate_m_s - double(out.heave_rate_m_s)));
+    // The blend's own 1σ, the inverse-variance combination's (the two errors independent),
+    // with the family's 1σ checked against its fit's misfit: what heave_settling reads while
+    // the estimate runs (output_unsettled).
+    const double family_sd = double(corrector_.active() ? corrector_.checked_correction_sd_m() : T(0));
+    blended_sd_m_ = T(std::sqrt((1.0 - w) * (1.0 - w) * family_sd * family_sd + w * w * vk));
     power_on_small_ = w < 0.02 ? power_on_small_ + 1 : 0;
     if (double(power_on_small_) > 5.0 * double(o_.sample_rate_hz)) power_on_.stop();
   }
@@ -368,6 +388,8 @@ class AdaptiveHeaveFilter {
   void start_power_on() noexcept {
     power_on_.start();
     power_on_small_ = 0;
+    hand_over_ms_m2_ = double(spec_m() * spec_m());
+    blended_sd_m_ = spec_m();
     const T a = o_.transients.power_on_prior_amplitudes * o_.sea.default_amplitude_m, w = o_.sea.default_omega_p_rad_s;
     const T mean[TransientCorrector<T>::K] = {T(0), T(0), T(0), T(0)};
     const T sd[TransientCorrector<T>::K] = {o_.transients.bias_prior_m_s2, a * w, a, a / w};
@@ -419,6 +441,14 @@ class AdaptiveHeaveFilter {
   bool power_on_unsettled() const noexcept {
     return power_on_fit_over(corrector_.checked_correction_sd_m(), o_.settling_firm_fraction * spec_m());
   }
+  // The output's, for heave_settling: while the power-on estimate runs, the output is the
+  // blend, and its 1σ is the blend's; then the family's fit alone. Read from the fit alone
+  // throughout, the bit was held to 142 s on constant-bias and 143 s on paper-table1 (the
+  // higher order) with the output in spec from 75 and 81 s (measured).
+  bool output_unsettled() const noexcept {
+    if (!power_on_.running()) return power_on_unsettled();
+    return power_on_fit_over(blended_sd_m_, o_.settling_firm_fraction * spec_m());
+  }
   bool power_on_fit_over(T sd_m, T limit_m) const noexcept { return !bias_step_episode_ && corrector_.active() && sd_m > limit_m; }
   static constexpr std::size_t max_exact_past_samples = 1u << 14;
   static constexpr T small_step_time_sd_s = T(1);
@@ -427,13 +457,14 @@ class AdaptiveHeaveFilter {
 
   // heave_settling. With the transient correction, on the runtime's own evidence: a sea
   // state estimated (not the defaults) or a calm sea seen, the power-on fit firm (its 1σ in
-  // the output, checked against its misfit, within half of max(5 cm, 5 % Ap)) after at least
+  // the output, checked against its misfit, within half of max(5 cm, 5 % Ap); while the
+  // power-on estimate runs, the blend's 1σ: output_unsettled) after at least
   // two wave periods, and no start-up design warming up whose take-over would move the
   // output. Without it, the fixed time of settling_cycles/ωc and the estimator's six spectra.
   bool settling(unsigned sea) const noexcept {
     if (!o_.transients.enabled) return (sea & sea_state_settling) || T(samples_since_start_) < settling_samples_;
     if (estimator_.estimates() == 0 && !(sea & sea_state_calm)) return true;  // a calm sea is an answer too
-    if (power_on_unsettled() || (!bias_step_episode_ && corrector_.active() && corrector_.elapsed_s() < T(4) * T(pi) / designed_omega_p_))
+    if (output_unsettled() || (!bias_step_episode_ && corrector_.active() && corrector_.elapsed_s() < T(4) * T(pi) / designed_omega_p_))
       return true;
     // A start-up design warming up (the higher order's) whose take-over would move the output
     // (settling_take_over_fraction): on the first full spectrum it left 0.1 m for a minute on
@@ -594,6 +625,8 @@ class AdaptiveHeaveFilter {
   TransientCorrector<T> corrector_;
   PowerOnEstimate power_on_;
   std::size_t power_on_small_ = 0;
+  T blended_sd_m_ = T(0);            // the output's 1σ while the power-on estimate runs
+  double hand_over_ms_m2_ = 0.0;  // (family − power-on estimate)², over a wave period
   BiasStepDetector<T> detector_;
   SmallStepWatch<T> watch_;
   std::size_t bias_steps_detected_ = 0;

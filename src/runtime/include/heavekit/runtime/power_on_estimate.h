@@ -8,7 +8,7 @@
 // (0.9 m RMS over the first 10 s of the transients record through the corrected higher
 // order, against 0.24 m from this estimate, measured). The family's output blends from it to
 // its own by their variances (AdaptiveHeaveFilter::blend_power_on), and it stops within
-// max_s + fade_s. No heap, no exceptions; in double whatever the filter's type.
+// max_s + fade_s (later while held: PowerOnOptions). No heap, no exceptions; in double whatever the filter's type.
 #include <cmath>
 #include <cstddef>
 
@@ -27,8 +27,11 @@ struct PowerOnOptions {
   double bias_walk_m2_s5 = 1e-10;
   // From max_s its trust falls linearly to 0 over fade_s, and then it stops. Cut at max_s,
   // a family it still held (weight 0.9) stepped by its own error within one sample:
-  // pole-zero by 0.39 m on paper-table1 at 120 s (measured).
-  double max_s = 120.0, fade_s = 20.0;
+  // pole-zero by 0.39 m on paper-table1 at 120 s (measured). While the caller says hold (its
+  // family's own estimate not yet firm) the fade waits, to hold_max_s at most: faded at
+  // 120 s whatever the family's state, pole-zero's first 300 s read 0.228 m on paper-table1
+  // against 0.201 m held (its largest error over 100–300 s 0.44 against 0.32 m).
+  double max_s = 120.0, fade_s = 20.0, hold_max_s = 240.0;
   // The model's check: the innovations' mean square over consistency_s, as a multiple of
   // their predicted variance. At consistent_ratio the estimate's weight starts to fall; at
   // twice that it is 0: a sea far from the default (a 20-s swell under a model at 10 s) is
@@ -74,6 +77,7 @@ class PowerOnEstimate {
   void start() noexcept {
     running_ = valid_;
     samples_ = 0;
+    fade_from_s_ = -1.0;
     ratio_ = 1.0;
     for (double& v : x_) v = 0.0;
     P_ = ObserverDesign::Square::zero();
@@ -84,8 +88,9 @@ class PowerOnEstimate {
   void stop() noexcept { running_ = false; }
   bool running() const noexcept { return running_; }
 
-  // One sample of a_z − g (the bias in it); good: not rejected by the screen.
-  Estimate step(double u, bool good) noexcept {
+  // One sample of a_z − g (the bias in it); good: not rejected by the screen; hold: the fade
+  // waits (PowerOnOptions::hold_max_s).
+  Estimate step(double u, bool good, bool hold = false) noexcept {
     Estimate e;
     if (!running_) return e;
     double s = 0.0;
@@ -98,9 +103,12 @@ class PowerOnEstimate {
     e.heave_var_m2 = std::fmax(v, 0.0) * std::fmax(1.0, ratio_);  // a model the innovations disown counts for less
     const double too_big = 2.0 - ratio_ / o_.consistent_ratio, too_small = 2.0 * ratio_ * o_.consistent_ratio - 1.0;
     e.trust = std::fmin(1.0, std::fmax(0.0, std::fmin(too_big, too_small)));
-    const double left_s = o_.max_s + o_.fade_s - double(samples_) / o_.sample_rate_hz;
+    const double t_s = double(samples_) / o_.sample_rate_hz;
+    if (fade_from_s_ < 0.0 && t_s >= o_.max_s && (!hold || t_s >= std::fmax(o_.hold_max_s, o_.max_s))) fade_from_s_ = t_s;
+    const double left_s = fade_from_s_ < 0.0 ? o_.fade_s : fade_from_s_ + o_.fade_s - t_s;
     if (left_s < o_.fade_s) e.trust *= std::fmax(0.0, left_s / o_.fade_s);
-    if (++samples_ > std::size_t((o_.max_s + o_.fade_s) * o_.sample_rate_hz) || !std::isfinite(e.heave_m) || !std::isfinite(e.heave_rate_m_s)) {
+    ++samples_;
+    if (left_s <= 0.0 || !std::isfinite(e.heave_m) || !std::isfinite(e.heave_rate_m_s)) {
       running_ = false;
       e.trust = 0.0;
     }
@@ -113,7 +121,7 @@ class PowerOnEstimate {
   double h_[n] = {}, cp_[n] = {}, cv_[n] = {}, x_[n] = {};
   ObserverDesign::Square P_ = ObserverDesign::Square::zero();
   double M_[n][n] = {};
-  double alpha_ = 1.0 / 300.0, ratio_ = 1.0;
+  double alpha_ = 1.0 / 300.0, ratio_ = 1.0, fade_from_s_ = -1.0;
   std::size_t samples_ = 0;
   bool valid_ = false, running_ = false;
 };
