@@ -154,6 +154,43 @@ TEST_CASE("transients scenario: pole-zero and the higher order in spec within mi
   }
 }
 
+// The power-on estimate's fade waits for a ready family (adaptive_heave_filter.h,
+// blend_power_on). On paper-table1 pole-zero's fit called itself firm while its heave was
+// 0.2-0.46 m off after the start-up retunes; faded at 120 s regardless, the output's first
+// 300 s read 0.228 m and its largest error over 100-300 s 0.44 m; held, 0.199 and 0.25 m. The
+// higher order, firm sooner, moves by under 1 mm (measured 2026-12-22).
+TEST_CASE("power-on: the estimate's fade waits for a ready family - pole-zero's start on paper-table1 loses a third of its worst error") {
+  const codegen::LoadedDesignTables tables = codegen::load_design_tables(
+      std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
+  const sim::Scenario s = sim::scenario("paper-table1");
+  const sim::Trial trial = sim::run_trial(s);
+  const auto& truth = trial.truth.heave_m;
+  sim::RunOptions o;
+  o.families = {Family::pole_zero};
+  o.higher_order = true;
+  o.sigma2_m2_s3 = s.imu.sigma2_m2_s3;
+  const auto held = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+  o.power_on_hold = false;
+  const auto faded = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+  REQUIRE(held.size() == 2);
+  const double rate = s.sample_rate_hz;
+  for (std::size_t i = 0; i < 2; ++i) {
+    INFO(held[i].name());
+    const double first = rms(held[i].heave_m, truth, 0, 300, rate), first_faded = rms(faded[i].heave_m, truth, 0, 300, rate);
+    const double worst = peak(held[i].heave_m, truth, 100, 300, rate), worst_faded = peak(faded[i].heave_m, truth, 100, 300, rate);
+    WARN(held[i].name() << ": first 300 s " << first << " m (faded at 120 s: " << first_faded << "), largest error over 100-300 s "
+                        << worst << " m (" << worst_faded << ")");
+    CHECK(first <= 1.005 * first_faded);
+    CHECK(worst <= 1.005 * worst_faded);
+    if (!held[i].higher_order) {
+      CHECK(first < 0.92 * first_faded);
+      CHECK(worst < 0.7 * worst_faded);
+    }
+    // Nothing after the start: the hour's last half the same to the micrometre.
+    CHECK(std::fabs(rms(held[i].heave_m, truth, 1800, 3600, rate) - rms(faded[i].heave_m, truth, 1800, 3600, rate)) < 1e-6);
+  }
+}
+
 // Changing seas (issue 16, item 3). sea-state-change: the estimator finds the change in its
 // newest half window (SeaStateEstimator::following_change) about 100 s before the full
 // window's test, and follows it. A calm sea (Hs 0.3 m) growing to Hs 8 m within 60 s: every
@@ -252,8 +289,9 @@ TEST_CASE("heave_settling: clears on evidence, minutes sooner - while clear the 
   sim::RunOptions o;
   o.families = {Family::pole_zero};
   o.higher_order = true;
-  // Last set (higher order, pole-zero) at 106 / 162, 111 / 170, 143 / 175 and 163 / 229 s
-  // (measured 2026-12-22). The 16 s sea is where the plain 1σ, at half the spec, cleared the
+  // Last set (higher order, pole-zero) at 98 / 146, 92 / 147, 64 / 153 and 163 / 229 s
+  // (measured 2026-12-22, the blend's 1σ read while the power-on estimate runs; 106 / 162,
+  // 111 / 170, 143 / 175 and 163 / 229 s from the family's fit alone). The 16 s sea is where the plain 1σ, at half the spec, cleared the
   // higher order's bit at 64 s before a minute of 0.61 m: the misfit scaling holds it.
   const struct {
     const char* name;

@@ -25,6 +25,7 @@ struct RunOptions {
   double settling_cycles = 16.0;        // the filter counts as settling for this many 1/ωc
   bool transient_correction = true;     // the runtime's power-on and bias-step corrections (false: as before them)
   bool power_on_estimate = true;        // with them, the power-on estimate's blend (runtime/power_on_estimate.h)
+  bool power_on_hold = true;            // its fade waits for a ready family (false: it fades from power_on_max_s)
   bool follow_sea_changes = true;       // the sea-state estimator's recent-window test (SeaStateOptions::recent_fraction)
   bool small_step_watch = true;         // with the corrections, the families' test for small bias steps (runtime/small_step_watch.h)
   std::vector<double> delays_s;         // delayed outputs to run beside each filter (runtime/delayed_heave.h), 1–600 s
