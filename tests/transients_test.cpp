@@ -25,6 +25,22 @@ runtime::FilterCoefficients<T> pole_zero_coefficients() {
   return runtime::make_coefficients(d, T(0.01), T(0.6));
 }
 
+// The committed tables, the higher order's included: loaded once for every case here.
+const codegen::LoadedDesignTables& design_tables() {
+  static const codegen::LoadedDesignTables tables = codegen::load_design_tables(
+      std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
+  return tables;
+}
+
+// Pole-zero and the higher order, at the scenario's σn².
+sim::RunOptions both_families(const sim::Scenario& s) {
+  sim::RunOptions o;
+  o.families = {Family::pole_zero};
+  o.higher_order = true;
+  o.sigma2_m2_s3 = s.imu.sigma2_m2_s3;
+  return o;
+}
+
 }  // namespace
 
 TEMPLATE_TEST_CASE("transient correction: a fold is exact superposition, so a known bias leaves no transient at all",
@@ -96,15 +112,11 @@ double peak(const std::vector<double>& est, const std::vector<double>& ref, doub
 }  // namespace
 
 TEST_CASE("transients scenario: pole-zero and the higher order in spec within minutes of power-on, the 0.1 m/s² step below 0.5 m, and nothing lost once settled") {
-  const codegen::LoadedDesignTables tables = codegen::load_design_tables(
-      std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
+  const codegen::LoadedDesignTables& tables = design_tables();
   const sim::Scenario s = sim::scenario("transients");
   const sim::Trial trial = sim::run_trial(s);
   const auto& truth = trial.truth.heave_m;
-  sim::RunOptions o;
-  o.families = {Family::pole_zero};
-  o.higher_order = true;
-  o.sigma2_m2_s3 = s.imu.sigma2_m2_s3;
+  sim::RunOptions o = both_families(s);
   const auto corrected = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
   o.small_step_watch = false;
   const auto without_watch = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
@@ -160,15 +172,11 @@ TEST_CASE("transients scenario: pole-zero and the higher order in spec within mi
 // 300 s read 0.228 m and its largest error over 100-300 s 0.44 m; held, 0.199 and 0.25 m. The
 // higher order, firm sooner, moves by under 1 mm (measured 2026-12-22).
 TEST_CASE("power-on: the estimate's fade waits for a ready family - pole-zero's start on paper-table1 loses a third of its worst error") {
-  const codegen::LoadedDesignTables tables = codegen::load_design_tables(
-      std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
+  const codegen::LoadedDesignTables& tables = design_tables();
   const sim::Scenario s = sim::scenario("paper-table1");
   const sim::Trial trial = sim::run_trial(s);
   const auto& truth = trial.truth.heave_m;
-  sim::RunOptions o;
-  o.families = {Family::pole_zero};
-  o.higher_order = true;
-  o.sigma2_m2_s3 = s.imu.sigma2_m2_s3;
+  sim::RunOptions o = both_families(s);
   const auto held = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
   o.power_on_hold = false;
   const auto faded = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
@@ -199,8 +207,7 @@ TEST_CASE("power-on: the estimate's fade waits for a ready family - pole-zero's 
 // change and the 600 s after), and pole-zero warms a jumped design up in the shadow instead
 // of retuning (0.31 m RMS before). No bias step is declared in either.
 TEST_CASE("changing seas: followed from the newest half window - a calm sea growing to Hs 8 m in a minute costs decimetres, not metres") {
-  const codegen::LoadedDesignTables tables = codegen::load_design_tables(
-      std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
+  const codegen::LoadedDesignTables& tables = design_tables();
   sim::RunOptions o;
   o.families = {Family::pole_zero};
   o.higher_order = true;
@@ -250,8 +257,7 @@ TEST_CASE("changing seas: followed from the newest half window - a calm sea grow
 // which is then a real correction of the bias (measured: none found; the peak error over the
 // ramp equals the run's without the watch).
 TEST_CASE("a slow ramp in bias: no run of false steps, no error the ramp alone would not leave") {
-  const codegen::LoadedDesignTables tables = codegen::load_design_tables(
-      std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
+  const codegen::LoadedDesignTables& tables = design_tables();
   sim::Scenario s = sim::scenario("transients");
   s.imu.bias_steps.clear();
   REQUIRE(s.validate().empty());
@@ -259,10 +265,7 @@ TEST_CASE("a slow ramp in bias: no run of false steps, no error the ramp alone w
   std::vector<double> a = trial.accelerometer_m_s2;
   const double rate = s.sample_rate_hz;
   for (std::size_t k = std::size_t(1000 * rate); k < a.size(); ++k) a[k] += 0.01 * std::min(1.0, (double(k) / rate - 1000.0) / 1000.0);
-  sim::RunOptions o;
-  o.families = {Family::pole_zero};
-  o.higher_order = true;
-  o.sigma2_m2_s3 = s.imu.sigma2_m2_s3;
+  sim::RunOptions o = both_families(s);
   const auto runs = sim::run_filters(tables.view(), a, rate, o);
   o.small_step_watch = false;
   const auto without = sim::run_filters(tables.view(), a, rate, o);
@@ -284,8 +287,7 @@ TEST_CASE("a slow ramp in bias: no run of false steps, no error the ramp alone w
 // the bits were last set at 258, 180, 593 and 237 s (higher order) and 205, 211, 215 and 264 s
 // (pole-zero) on the four records below (measured).
 TEST_CASE("heave_settling: clears on evidence, minutes sooner - while clear the 60-s RMS is within spec, a 16 s sea included") {
-  const codegen::LoadedDesignTables tables = codegen::load_design_tables(
-      std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
+  const codegen::LoadedDesignTables& tables = design_tables();
   sim::RunOptions o;
   o.families = {Family::pole_zero};
   o.higher_order = true;
@@ -335,8 +337,7 @@ TEST_CASE("heave_settling: clears on evidence, minutes sooner - while clear the 
 // the other; the bit holds through those take-overs (last set at 647 s, measured), and the
 // settled 60-s RMS itself exceeds the spec at times, so only the hold is checked.
 TEST_CASE("heave_settling: on the bimodal sea the higher order's bit holds through its first full spectrum's take-over") {
-  const codegen::LoadedDesignTables tables = codegen::load_design_tables(
-      std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
+  const codegen::LoadedDesignTables& tables = design_tables();
   sim::RunOptions o;
   o.families = {};
   o.higher_order = true;
