@@ -25,22 +25,6 @@ runtime::FilterCoefficients<T> pole_zero_coefficients() {
   return runtime::make_coefficients(d, T(0.01), T(0.6));
 }
 
-// The committed tables, the higher order's included: loaded once for every case here.
-const codegen::LoadedDesignTables& design_tables() {
-  static const codegen::LoadedDesignTables tables = codegen::load_design_tables(
-      std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
-  return tables;
-}
-
-// Pole-zero and the higher order, at the scenario's σn².
-sim::RunOptions both_families(const sim::Scenario& s) {
-  sim::RunOptions o;
-  o.families = {Family::pole_zero};
-  o.higher_order = true;
-  o.sigma2_m2_s3 = s.imu.sigma2_m2_s3;
-  return o;
-}
-
 }  // namespace
 
 TEMPLATE_TEST_CASE("transient correction: a fold is exact superposition, so a known bias leaves no transient at all",
@@ -96,6 +80,23 @@ TEST_CASE("bias-step detector: on the transients sea it finds the 0.1 m/s² step
 
 #ifndef HEAVEKIT_SANITIZED  // minutes under the sanitizers; CI's Release run covers it
 namespace {
+
+// The committed tables, the higher order's included: loaded once for every case here.
+const codegen::LoadedDesignTables& design_tables() {
+  static const codegen::LoadedDesignTables tables = codegen::load_design_tables(
+      std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_tables.json", std::string(HEAVEKIT_SOURCE_DIR) + "/tables/heave_higher_order.json");
+  return tables;
+}
+
+// Pole-zero and the higher order, at the scenario's σn².
+sim::RunOptions both_families(const sim::Scenario& s) {
+  sim::RunOptions o;
+  o.families = {Family::pole_zero};
+  o.higher_order = true;
+  o.sigma2_m2_s3 = s.imu.sigma2_m2_s3;
+  return o;
+}
+
 double rms(const std::vector<double>& est, const std::vector<double>& ref, double from_s, double to_s, double rate) {
   double sum = 0.0;
   const auto a = std::size_t(from_s * rate), b = std::size_t(to_s * rate);
