@@ -28,9 +28,8 @@ struct PowerOnOptions {
   // From max_s its trust falls linearly to 0 over fade_s, and then it stops. Cut at max_s,
   // a family it still held (weight 0.9) stepped by its own error within one sample:
   // pole-zero by 0.39 m on paper-table1 at 120 s (measured). While the caller says hold (its
-  // family's own estimate not yet firm) the fade waits, to hold_max_s at most: faded at
-  // 120 s whatever the family's state, pole-zero's first 300 s read 0.228 m on paper-table1
-  // against 0.201 m held (its largest error over 100–300 s 0.44 against 0.32 m).
+  // family not ready: AdaptiveHeaveFilter::blend_power_on says when, and what it gains) the
+  // fade waits, to hold_max_s at most.
   double max_s = 120.0, fade_s = 20.0, hold_max_s = 240.0;
   // The model's check: the innovations' mean square over consistency_s, as a multiple of
   // their predicted variance. At consistent_ratio the estimate's weight starts to fall; at
