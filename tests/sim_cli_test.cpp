@@ -6,6 +6,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "io/atomic_file.h"
 #include "io/csv.h"
@@ -180,6 +182,47 @@ TEST_CASE("replay on the model-test record (Froude 1:25): gravity detected, ever
     INFO(f);
     CHECK(j["filters"][f]["fixed_window_over_realized_limit"].get<double>() < 1.15);
   }
+  // Against the accelerometers' own two-sided estimate the filters are far nearer than to the
+  // camera (1.1-10.5 mm against 16-22 mm here, measured; the window is 18 s of this trimmed
+  // record, too short to rank them).
+  const auto& two_sided = j["fixed_window_vs_offline_smoother_s"];
+  CHECK(two_sided[0].get<double>() >= j["fixed_window_s"][0].get<double>() - 1e-6);
+  CHECK(two_sided[1].get<double>() <= j["record"]["offline_smoother"]["valid_s"][1].get<double>() + 1e-6);
+  for (const char* f : {"standard", "lead_lag", "zero_displacement", "pole_zero"}) {
+    INFO(f);
+    CHECK(j["filters"][f]["rms_fixed_window_vs_offline_smoother_m"].get<double>() < 0.7 * j["filters"][f]["rms_fixed_window_m"].get<double>());
+  }
+}
+
+// replay scores the filters against the offline smoother as well as against the reference
+// (rms_fixed_window_vs_offline_smoother_m): on the flume records the camera and the
+// accelerometers disagree by 4-10x any filter's error, and there the standard filter, the
+// worst on every simulated sea, reads best. That ranking is worth something only if the
+// smoother stands in for the truth: on a simulated record, where both are known, it does.
+// Measured on constant-bias: each filter within 0.4-2.6 % of its error against the truth.
+TEST_CASE("simulate --offline: each filter against the offline smoother reads as against the truth, in the same order") {
+  const auto r = run_cli("simulate --scenario constant-bias --filters standard,pole-zero,higher-order,observer --offline --json", source);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& w = j["fixed_window_vs_offline_smoother_s"];
+  CHECK(w[0].get<double>() == Approx(j["fixed_window_s"][0].get<double>()));
+  CHECK(w[1].get<double>() <= j["offline_smoother"]["scored_s"][1].get<double>() + 1e-6);
+  CHECK(w[1].get<double>() - w[0].get<double>() > 600.0);
+  std::vector<std::pair<double, double>> truth_and_smoother;
+  for (const char* f : {"observer", "higher_order", "pole_zero", "standard"}) {
+    INFO(f);
+    const double truth = j["filters"][f]["rms_fixed_window_m"].get<double>();
+    const double smoother = j["filters"][f]["rms_fixed_window_vs_offline_smoother_m"].get<double>();
+    CHECK(smoother == Approx(truth).epsilon(0.05));
+    truth_and_smoother.emplace_back(truth, smoother);
+  }
+  for (std::size_t i = 1; i < truth_and_smoother.size(); ++i) {  // listed best first, by both measures
+    CHECK(truth_and_smoother[i - 1].first < truth_and_smoother[i].first);
+    CHECK(truth_and_smoother[i - 1].second < truth_and_smoother[i].second);
+  }
+  const auto& fir = j["causal_limit"]["realized"];
+  CHECK(fir["fir_rms_fixed_window_vs_offline_smoother_m"].get<double>() ==
+        Approx(fir["fir_rms_fixed_window_m"].get<double>()).epsilon(0.05));
 }
 
 TEST_CASE("the offline smoother matches NumPy's on the trimmed record") {

@@ -126,7 +126,7 @@ Command add_replay_command(CLI::App& root) {
       add_causal_limit(report, limit, "the reference heave's Welch spectrum");
       // What that optimum did on this record, against the reference: where the sensor and the
       // reference disagree, no estimator from the sensor gets nearer (sim/realized_limit.h).
-      add_realized_limit(report, limit, motion, reference, rate, true);
+      add_realized_limit(report, limit, motion, reference, rate, true, &offline);
     }
     report["record"] = {{"file", o->csv},
                         {"accel_columns", accel_columns},

@@ -177,7 +177,7 @@ Command add_simulate_command(CLI::App& root) {
       const limit::LimitOptions limit = sim::limit_options(s);
       add_causal_limit(report, limit, s.changes.empty() ? "the scenario's sea" : "the sea after the last change");
       // And what the optimum did on these waves: the limit's FIR on this record.
-      add_realized_limit(report, limit, motion, trial.truth.heave_m, s.sample_rate_hz);
+      add_realized_limit(report, limit, motion, trial.truth.heave_m, s.sample_rate_hz, false, offline ? &*offline : nullptr);
       sim::Scenario first_sea = s;  // power-on meets the sea before any change
       first_sea.changes.clear();
       add_power_on_optimum(report, sim::limit_options(first_sea), double(runtime::TransientOptions<double>{}.bias_prior_m_s2), s.duration_s);

@@ -211,7 +211,8 @@ nlohmann::json finite_or_null(double x) { return std::isfinite(x) ? nlohmann::js
 }  // namespace
 
 void add_realized_limit(nlohmann::json& report, const limit::LimitOptions& options, const std::vector<double>& motion,
-                        const std::vector<double>& heave, double rate, bool remove_reference_mean) {
+                        const std::vector<double>& heave, double rate, bool remove_reference_mean,
+                        const sim::OfflineSmoother* offline) {
   if (!limit_holds(report) || !report.contains("fixed_window_s")) return;
   const double limit = report["causal_limit"]["causal_rms_m"].get<double>();
   const sim::RealizedLimit r =
@@ -231,6 +232,12 @@ void add_realized_limit(nlohmann::json& report, const limit::LimitOptions& optio
       {"method", "the limit's causal FIR Wiener filter (bias constrained) on block means of the record's acceleration, "
                  "scored against the true heave at the block centres, times the limit over the FIR's expected error "
                  "(sim/realized_limit.h)"}};
+  if (offline && report.contains("fixed_window_vs_offline_smoother_s")) {
+    const auto& w = report["fixed_window_vs_offline_smoother_s"];
+    const sim::RealizedLimit s = sim::realized_limit(options, motion, offline->heave_m, rate, w[0].get<double>(), w[1].get<double>(),
+                                                     sim::RealizedLimitOptions{}, false);
+    report["causal_limit"]["realized"]["fir_rms_fixed_window_vs_offline_smoother_m"] = number(s.rms_m);
+  }
   for (auto& [name, f] : report["filters"].items()) {
     (void)name;
     if (!f["rms_fixed_window_m"].is_number()) continue;
@@ -346,6 +353,17 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
       nlohmann::json& f = report["filters"][runs[i].name()];
       f["offline_smoother_rms_m"] = smoother;
       f["rms_pct_of_offline_smoother"] = 100.0 * scores[i].rms_m / smoother;
+    }
+    // Each filter against the smoother rather than the reference, over the fixed window's part
+    // where the smoother is two-sided: a ranking free of where the reference and the sensor
+    // disagree (on the flume records that disagreement is 4-10x any filter's error, and the
+    // limit's own FIR scores no better against the camera than the filters do).
+    const sim::Window two_sided{std::max(window.begin_s, double(begin) / rate), std::min(window.end_s, double(end) / rate)};
+    if (two_sided.end_s > two_sided.begin_s) {
+      report["fixed_window_vs_offline_smoother_s"] = {two_sided.begin_s, two_sided.end_s};
+      for (const auto& r : runs)
+        report["filters"][r.name()]["rms_fixed_window_vs_offline_smoother_m"] =
+            finite_or_null(sim::rms_over(r.heave_m, heave, rate, two_sided, false));
     }
     if (cli.offline) {
       nlohmann::json& o = report["offline_smoother"];

@@ -59,9 +59,11 @@ void add_causal_limit(nlohmann::json& report, limit::LimitOptions options, const
 // After add_causal_limit, on a record whose true heave is known: report["causal_limit"]
 // ["realized"], the limit's FIR run on the record over the fixed window (sim/realized_limit.h),
 // and each filter's fixed_window_over_causal_limit and fixed_window_over_realized_limit.
-// Nothing when the limit's check failed.
+// Nothing when the limit's check failed. With the offline smoother (evaluate's), the FIR is
+// also scored against it over fixed_window_vs_offline_smoother_s, as the filters are there.
 void add_realized_limit(nlohmann::json& report, const limit::LimitOptions& options, const std::vector<double>& motion_m_s2,
-                        const std::vector<double>& heave_m, double sample_rate_hz, bool remove_reference_mean = false);
+                        const std::vector<double>& heave_m, double sample_rate_hz, bool remove_reference_mean = false,
+                        const sim::OfflineSmoother* offline = nullptr);
 
 // report["causal_limit"]["from_power_on"]: the exact optimum from power-on for `first_sea`
 // (limit/from_start.h), the turn-on bias unknown with 1σ `bias_prior_m_s2` (the runtime's

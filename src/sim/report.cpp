@@ -175,6 +175,12 @@ std::string report_text(const nlohmann::json& r) {
         << " s, RMS [m]:";
     for (const std::string& name : reported_names())
       if (r.at("filters").contains(name)) out << " " << name << " " << num(r["filters"][name]["rms_fixed_window_m"], "%.4f");
+    if (r.contains("fixed_window_vs_offline_smoother_s")) {
+      out << "\nagainst the offline smoother instead of the reference, " << num(r["fixed_window_vs_offline_smoother_s"][0], "%.0f") << "-"
+          << num(r["fixed_window_vs_offline_smoother_s"][1], "%.0f") << " s (where it is two-sided), RMS [m]:";
+      for (const std::string& name : reported_names())
+        if (r.at("filters").contains(name)) out << " " << name << " " << num(r["filters"][name]["rms_fixed_window_vs_offline_smoother_m"], "%.4f");
+    }
     out << "\nevents (peak error / RMS of the first 60 s [m] / time to spec [s] against 2x the RMS of the 300 s before the next):\n";
     for (const std::string& name : reported_names()) {
       if (!r.at("filters").contains(name) || !r["filters"][name].contains("events")) continue;
@@ -222,6 +228,9 @@ std::string report_text(const nlohmann::json& r) {
           if (r.at("filters").contains(name) && r["filters"][name].contains("fixed_window_over_realized_limit"))
             out << " " << name << " " << num(r["filters"][name]["fixed_window_over_realized_limit"], "%.2f");
         out << "\n";
+        if (z.contains("fir_rms_fixed_window_vs_offline_smoother_m"))
+          out << "  the FIR against the offline smoother, where the filters are scored against it: "
+              << num(z["fir_rms_fixed_window_vs_offline_smoother_m"], "%.4f") << " m\n";
         if (z["realized_over_expected"].is_number() && z["realized_over_expected"].get<double>() > 1.5)
           out << "  the FIR is over 1.5x its expected error here: the record holds an error the limit's model lacks "
                  "(sensor against reference), and the limit is no yardstick for it\n";
