@@ -171,8 +171,10 @@ TEST_CASE("transients scenario: pole-zero and the higher order in spec within mi
 // blend_power_on). On paper-table1 pole-zero's fit called itself firm while its heave was
 // 0.2-0.46 m off after the start-up retunes; faded at 120 s regardless, the output's first
 // 300 s read 0.228 m and its largest error over 100-300 s 0.44 m; held, 0.199 and 0.25 m. The
-// higher order, firm sooner, moves by under 1 mm (measured 2026-12-22).
-TEST_CASE("power-on: the estimate's fade waits for a ready family - pole-zero's start on paper-table1 loses a third of its worst error") {
+// higher order, firm sooner, moves by under 1 mm (measured 2026-12-22). Since the retunes map
+// the states for the sea (retune_map.h) most of that error is gone before the fade: faded,
+// 0.199 and 0.280 m; held, 0.194 and 0.249 m (measured the same day).
+TEST_CASE("power-on: the estimate's fade waits for a ready family - pole-zero's start on paper-table1 loses a tenth of its worst error") {
   const codegen::LoadedDesignTables& tables = design_tables();
   const sim::Scenario s = sim::scenario("paper-table1");
   const sim::Trial trial = sim::run_trial(s);
@@ -191,10 +193,7 @@ TEST_CASE("power-on: the estimate's fade waits for a ready family - pole-zero's 
                         << worst << " m (" << worst_faded << ")");
     CHECK(first <= 1.005 * first_faded);
     CHECK(worst <= 1.005 * worst_faded);
-    if (!held[i].higher_order) {
-      CHECK(first < 0.92 * first_faded);
-      CHECK(worst < 0.7 * worst_faded);
-    }
+    if (!held[i].higher_order) CHECK(worst < 0.95 * worst_faded);
     // Nothing after the start: the hour's last half the same to the micrometre.
     CHECK(std::fabs(rms(held[i].heave_m, truth, 1800, 3600, rate) - rms(faded[i].heave_m, truth, 1800, 3600, rate)) < 1e-6);
   }

@@ -68,6 +68,8 @@ void EvaluationCli::add_to(CLI::App& app, const std::string& series_flag) {
                "the sea-state estimator without its test of the newest half window for a changed sea (for comparison)");
   app.add_flag("--no-small-step-watch", no_small_step_watch,
                "the filter families without their innovation test for bias steps too small for the acceleration alone (for comparison)");
+  app.add_flag("--sine-retune", sine_retune,
+               "map a re-design's states for a sine at the peak frequency, not for the estimated sea (for comparison)");
   app.add_option("--design-latency", design_latency_s,
                  "S: the observer's re-designs in the background, each taking over S seconds after it is asked for, "
                  "as on a controller whose worker takes that long (0-600 s; default: within the sample)")
@@ -121,6 +123,7 @@ sim::RunOptions EvaluationCli::run_options() const {
   o.transient_correction = !no_transient_correction;
   o.follow_sea_changes = !no_change_following;
   o.small_step_watch = !no_small_step_watch;
+  o.sea_retune_map = !sine_retune;
   o.design_latency_s = design_latency_s;
   if (!delays.empty())
     for (const std::string& item : split_comma_list(delays, "--delay")) {
@@ -385,6 +388,7 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
                    {"transient_correction", options.transient_correction},
                    {"follow_sea_changes", options.follow_sea_changes},
                    {"small_step_watch", options.small_step_watch},
+                   {"sea_retune_map", options.sea_retune_map},
                    {"design_latency_s", options.design_latency_s >= 0.0 ? nlohmann::json(options.design_latency_s) : nlohmann::json()},
                    {"sample_rate_hz", rate},
                    {"samples", accelerometer.size()},

@@ -22,6 +22,7 @@
 #include "heavekit/runtime/design_table.h"
 #include "heavekit/runtime/discrete_filter.h"
 #include "heavekit/runtime/power_on_estimate.h"
+#include "heavekit/runtime/retune_map.h"
 #include "heavekit/runtime/sample_screen.h"
 #include "heavekit/runtime/sea_state_estimator.h"
 #include "heavekit/runtime/small_step_watch.h"
@@ -84,7 +85,9 @@ struct AdaptiveOptions {
   T settling_cycles = T(16);      // the filter counts as settling for settling_cycles/ωc after (re)start
   // Re-design only when ωp or Ap has moved by more than this fraction since the last design.
   T redesign_tolerance = T(0.01);
-  bool bumpless = true;           // map the states across a re-design (DiscreteHeaveFilter::retune)
+  bool bumpless = true;           // map the states across a re-design
+  // ... for the estimated sea (retune_map.h); false: for a sine at ωp (DiscreteHeaveFilter::retune).
+  bool sea_retune_map = true;
   Redesign redesign = Redesign::automatic;
   T warm_up_time_constants = T(5);  // shadow: warm-up length in slowest time constants of the new design
   T warm_up_max_s = T(600);
@@ -544,7 +547,10 @@ class AdaptiveHeaveFilter {
         return;
       }
       shadow_ = filter_;
-      if (o_.bumpless) shadow_.retune(design_, looked_up.design, c, omega_p);
+      if (o_.bumpless && o_.sea_retune_map)
+        apply_retune_map(sea_retune_map(design_, looked_up.design, omega_p, amplitude, o_.transients.bias_prior_m_s2), shadow_, c);
+      else if (o_.bumpless)
+        shadow_.retune(design_, looked_up.design, c, omega_p);
       shadow_design_ = looked_up.design;
       shadow_coefficients_ = c;
       shadow_omega_p_ = omega_p, shadow_amplitude_ = amplitude, shadow_status_ = looked_up.status;
@@ -557,7 +563,11 @@ class AdaptiveHeaveFilter {
       shadow_evidence_left_ = shadow_left_ - std::fmin(slowest_time_constant_s(looked_up.design), warm_up_s) * o_.sample_rate_hz;
       return;
     }
-    if (o_.bumpless) {
+    if (o_.bumpless && o_.sea_retune_map) {
+      const RetuneMap map = sea_retune_map(design_, looked_up.design, omega_p, amplitude, o_.transients.bias_prior_m_s2);
+      apply_retune_map(map, filter_, c);
+      corrector_.retune(map, c);
+    } else if (o_.bumpless) {
       filter_.retune(design_, looked_up.design, c, omega_p);
       corrector_.retune(design_, looked_up.design, c, omega_p);
     }

@@ -21,6 +21,7 @@ namespace heavekit::runtime {
 enum class FilterFamily : unsigned char { standard, lead_lag, zero_displacement, pole_zero, higher_order };
 
 inline constexpr int max_pole_pairs = 5;  // the higher-order family's order ≤ 10
+inline constexpr int filter_state_count = 5 + 2 * (max_pole_pairs - 2);  // l, b, three middle sections' two, q, x, v
 
 template <class T>
 struct FilterDesign {
@@ -172,20 +173,23 @@ template <class T>
 StateResponse<T> state_response(const FilterDesign<T>& d, T omega_rad_s) noexcept {
   const detail::Cascade<T> k = detail::cascade_of(d);
   const std::complex<T> s(T(0), omega_rad_s);
+  // 1/z by its conjugate: std::complex's division calls a library routine (__divsc3) that
+  // guards against overflow these denominators never approach; a re-design takes this 50 times (retune_map.h).
+  auto inverse = [](std::complex<T> z) { return std::conj(z) / (z.real() * z.real() + z.imag() * z.imag()); };
   StateResponse<T> r;
-  const std::complex<T> D1 = s * s + T(2) * k.zeta1 * k.w1 * s + k.w1 * k.w1;
-  r.l = k.w1 * k.w1 / D1;
-  r.b = k.w1 * s / D1;
-  std::complex<T> e = s * (s + k.a) / D1;
+  const std::complex<T> inverse_d1 = inverse(s * s + T(2) * k.zeta1 * k.w1 * s + k.w1 * k.w1);
+  r.l = k.w1 * k.w1 * inverse_d1;
+  r.b = k.w1 * s * inverse_d1;
+  std::complex<T> e = s * (s + k.a) * inverse_d1;
   for (int j = 0; j < k.middle; ++j) {
-    const std::complex<T> D = s * s + T(2) * k.mzeta[j] * k.mw[j] * s + k.mw[j] * k.mw[j];
-    r.ml[j] = k.mw[j] * k.mw[j] / D * e;
-    r.mb[j] = k.mw[j] * s / D * e;
-    e *= (s * s + k.mc[j] * s + k.md[j]) / D;
+    const std::complex<T> inverse_d = inverse(s * s + T(2) * k.mzeta[j] * k.mw[j] * s + k.mw[j] * k.mw[j]);
+    r.ml[j] = k.mw[j] * k.mw[j] * inverse_d * e;
+    r.mb[j] = k.mw[j] * s * inverse_d * e;
+    e *= (s * s + k.mc[j] * s + k.md[j]) * inverse_d;
   }
-  const std::complex<T> Dm = s * s + T(2) * k.zetam * k.wm * s + k.wm * k.wm;
-  r.q = d.family == FilterFamily::higher_order ? std::complex<T>(T(0)) : e / (s - k.pole);
-  r.x = k.gain * e * (s - k.zero) / ((s - k.pole) * Dm);
+  const std::complex<T> Dm = s * s + T(2) * k.zetam * k.wm * s + k.wm * k.wm, inverse_pole = inverse(s - k.pole);
+  r.q = d.family == FilterFamily::higher_order ? std::complex<T>(T(0)) : e * inverse_pole;
+  r.x = k.gain * e * (s - k.zero) * inverse_pole * inverse(Dm);
   return r;
 }
 
@@ -258,6 +262,8 @@ class DiscreteHeaveFilter {
   // internal state from its old steady-state part Re(S_old c) to the new one Re(S_new c),
   // keeping the rest (bias part and transients). The output moves to Re(X_new c), the new
   // filter's own estimate: a step of |X_new − X_old|·|c|, millimetres for usual changes.
+  // Exact for a sine at ωp only; the adaptive filter maps its states for the estimated sea
+  // instead (retune_map.h), which this leaves 0.8 m off for minutes on a 20-s swell.
   void retune(const FilterDesign<T>& from, const FilterDesign<T>& to, const FilterCoefficients<T>& c,
               T omega_p_rad_s) noexcept {
     if (!started_ || !(omega_p_rad_s > T(0))) return;
@@ -281,16 +287,24 @@ class DiscreteHeaveFilter {
     q_ = {q, T(0)};
     x_ = {x, T(0)};
     v_ = {v, T(0)};
-    T e = u_prev_ - l - T(2) * c.zeta * b + c.displaced * b;
-    for (int j = 0; j < c.middle_count; ++j) {
-      const MiddleSection<T>& m = c.middle[j];
-      ml_[j] = {ml[j], T(0)};
-      mb_[j] = {mb[j], T(0)};
-      m_in_prev_[j] = e;
-      e = e - ml[j] - T(2) * m.zeta * mb[j] + m.c_over_omega * mb[j] + m.d_over_omega2 * ml[j];
-    }
-    e_prev_ = e;
-    f_prev_ = c.fo_gain * e_prev_ + c.fo_q * q;
+    for (int j = 0; j < c.middle_count; ++j) ml_[j] = {ml[j], T(0)}, mb_[j] = {mb[j], T(0)};
+    reseat_memories(c);
+  }
+
+  // The states as one vector, l, b, (ml_j, mb_j) for j = 0..2, q, x, v: what a linear map of
+  // them reads and writes (retune_map.h). write_states() sets the input memories the next
+  // step reads from them, for the coefficients c it will run with.
+  void read_states(T (&s)[filter_state_count]) const noexcept {
+    s[0] = l_.value, s[1] = b_.value;
+    for (int j = 0; j < max_pole_pairs - 2; ++j) s[2 + 2 * j] = ml_[j].value, s[3 + 2 * j] = mb_[j].value;
+    s[filter_state_count - 3] = q_.value, s[filter_state_count - 2] = x_.value, s[filter_state_count - 1] = v_.value;
+  }
+  void write_states(const T (&s)[filter_state_count], const FilterCoefficients<T>& c) noexcept {
+    if (!started_) return;
+    l_ = {s[0], T(0)}, b_ = {s[1], T(0)};
+    for (int j = 0; j < max_pole_pairs - 2; ++j) ml_[j] = {s[2 + 2 * j], T(0)}, mb_[j] = {s[3 + 2 * j], T(0)};
+    q_ = {s[filter_state_count - 3], T(0)}, x_ = {s[filter_state_count - 2], T(0)}, v_ = {s[filter_state_count - 1], T(0)};
+    reseat_memories(c);
   }
 
   // this += k · other, state by state (the input memories too): superposition, for the
@@ -320,6 +334,18 @@ class DiscreteHeaveFilter {
   }
 
  private:
+  // The sections' previous inputs, from the states and the previous input, for coefficients c.
+  void reseat_memories(const FilterCoefficients<T>& c) noexcept {
+    T e = u_prev_ - l_.value - T(2) * c.zeta * b_.value + c.displaced * b_.value;
+    for (int j = 0; j < c.middle_count; ++j) {
+      const MiddleSection<T>& m = c.middle[j];
+      m_in_prev_[j] = e;
+      e = e - ml_[j].value - T(2) * m.zeta * mb_[j].value + m.c_over_omega * mb_[j].value + m.d_over_omega2 * ml_[j].value;
+    }
+    e_prev_ = e;
+    f_prev_ = c.fo_gain * e_prev_ + c.fo_q * q_.value;
+  }
+
   CompensatedState<T> l_, b_, q_, x_, v_;
   CompensatedState<T> ml_[max_pole_pairs - 2], mb_[max_pole_pairs - 2];  // middle sections
   T u_prev_ = T(0), e_prev_ = T(0), f_prev_ = T(0);  // e_prev_: the first-order section's input

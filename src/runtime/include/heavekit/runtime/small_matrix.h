@@ -8,6 +8,25 @@
 
 namespace heavekit::runtime {
 
+// On plain arrays, in any type (the per-sample path's helpers use it in T): the leading n×n
+// block's lower triangle becomes L, a = L Lᵀ. False, with the block half overwritten, when it
+// is not positive definite or not finite.
+template <class T, std::size_t N>
+bool cholesky_lower_in_place(T (&a)[N][N], int n) noexcept {
+  for (int k = 0; k < n; ++k) {
+    for (int j = 0; j < k; ++j) {
+      T s = a[k][j];
+      for (int i = 0; i < j; ++i) s -= a[k][i] * a[j][i];
+      a[k][j] = s / a[j][j];
+    }
+    T d = a[k][k];
+    for (int i = 0; i < k; ++i) d -= a[k][i] * a[k][i];
+    if (!(d > T(0)) || !std::isfinite(d)) return false;
+    a[k][k] = std::sqrt(d);
+  }
+  return true;
+}
+
 template <std::size_t R, std::size_t C>
 struct Matrix {
   double a[R][C];

@@ -34,6 +34,8 @@
 #include <cstddef>
 
 #include "heavekit/runtime/discrete_filter.h"
+#include "heavekit/runtime/retune_map.h"
+#include "heavekit/runtime/small_matrix.h"
 
 namespace heavekit::runtime {
 
@@ -163,6 +165,12 @@ class TransientCorrector {
     if (!active_) return;
     for (DiscreteHeaveFilter<T>& b : basis_) b.retune(from, to, c, omega_p);
   }
+  // The same for a map of the states for the sea (retune_map.h): the filter's own, so that
+  // the basis stays its response to the basis inputs.
+  void retune(const RetuneMap& map, const FilterCoefficients<T>& c) noexcept {
+    if (!active_) return;
+    for (DiscreteHeaveFilter<T>& b : basis_) apply_retune_map(map, b, c);
+  }
 
   bool active() const noexcept { return active_; }
   // 1σ of the correction now in the output [m]: how far the fit may still be off.
@@ -230,17 +238,7 @@ class TransientCorrector {
       a[k][k] += precision_[k];
       r[k] = w * moment_[k] + precision_[k] * prior_[k];
     }
-    for (int k = 0; k < K; ++k) {  // in place: lower triangle holds L
-      for (int j = 0; j < k; ++j) {
-        double s = a[k][j];
-        for (int i = 0; i < j; ++i) s -= a[k][i] * a[j][i];
-        a[k][j] = s / a[j][j];
-      }
-      double d = a[k][k];
-      for (int i = 0; i < k; ++i) d -= a[k][i] * a[k][i];
-      if (!(d > 0.0) || !std::isfinite(d)) return;
-      a[k][k] = std::sqrt(d);
-    }
+    if (!cholesky_lower_in_place(a, K)) return;  // in place: the lower triangle holds L
     double z[K], x[K], v[K];
     for (int k = 0; k < K; ++k) {  // L z = r, L v = φ
       double s = r[k], t = double(phi[k]);

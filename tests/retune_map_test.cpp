@@ -1,0 +1,168 @@
+// The state map of a re-design for the estimated sea (runtime/retune_map.h): its algebra, and
+// against the new design run from power-on on the same broadband record; then the power-on
+// it shortens (docs/transients.md).
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "../tables/heave_higher_order.hpp"
+#include "../tables/heave_tables.hpp"
+#include "heavekit/runtime/design_table.h"
+#include "heavekit/runtime/retune_map.h"
+#include "sim/evaluation.h"
+#include "sim/events.h"
+#include "sim/scenario.h"
+
+using namespace heavekit;
+
+namespace {
+
+const runtime::DesignTableView& design_tables() {
+  static const runtime::HigherOrderTableView higher = runtime::view_of_higher_order<heavekit::tables::higher_order::Table>();
+  static const runtime::DesignTableView view = [] {
+    runtime::DesignTableView v = runtime::view_of<heavekit::tables::Table>();
+    v.higher_order = &higher;
+    return v;
+  }();
+  return view;
+}
+
+// The power-on sea at Tp 20 s, as `simulate --hs 4 --tp 20 --vessel none --sigma2 1e-6
+// --bias B --duration 1200 --seed S` builds it (on paper-table1's IMU otherwise: its quantization).
+sim::Scenario swell(std::uint64_t seed, double bias_m_s2) {
+  sim::Scenario s = sim::scenario("paper-table1");
+  s.sea.systems[0] = {4.0, sea::omega_p_from_period(20.0), 3.3};
+  s.vessel.enabled = false;
+  s.imu.sigma2_m2_s3 = 1e-6;
+  s.imu.bias_m_s2 = bias_m_s2;
+  s.duration_s = 1200.0;
+  s.seed = seed;
+  return s;
+}
+
+double rms_between(const std::vector<double>& a, const std::vector<double>& b, std::size_t from, std::size_t to) {
+  double sum = 0.0;
+  for (std::size_t k = from; k < to; ++k) sum += (a[k] - b[k]) * (a[k] - b[k]);
+  return std::sqrt(sum / double(to - from));
+}
+
+}  // namespace
+
+TEST_CASE("the sea's state map is the identity from a design to itself, for every family") {
+  for (auto family : {runtime::FilterFamily::standard, runtime::FilterFamily::lead_lag, runtime::FilterFamily::zero_displacement,
+                      runtime::FilterFamily::pole_zero, runtime::FilterFamily::higher_order}) {
+    const auto d = runtime::lookup_design(design_tables(), family, 0.4, 1.2, 1e-6).design;
+    const runtime::RetuneMap m = runtime::sea_retune_map(d, d, 0.4, 1.2, 0.05);
+    REQUIRE(m.valid);
+    double worst = 0.0;
+    for (int i = 0; i < runtime::filter_state_count; ++i)
+      for (int j = 0; j < runtime::filter_state_count; ++j) worst = std::max(worst, std::fabs(m.m[i][j] - (i == j ? 1.0 : 0.0)));
+    INFO("family " << int(family) << ": largest |M - I| " << worst);
+    CHECK(worst < 1e-9);
+  }
+  const auto d = runtime::lookup_design(design_tables(), runtime::FilterFamily::pole_zero, 0.4, 1.2, 1e-6).design;
+  CHECK_FALSE(runtime::sea_retune_map(d, d, 0.0, 1.2, 0.05).valid);  // no sea: no map, and the filter is left as it is
+  CHECK_FALSE(runtime::sea_retune_map(d, d, 0.4, double(NAN), 0.05).valid);
+}
+
+// In float (what an M4F computes) the map is the double one's within 1e-3 of its largest entry
+// (measured: 5e-5 and 2.2e-4 of it, the higher order and pole-zero).
+TEST_CASE("the sea's state map in float is the double one's") {
+  auto to_float = [](const runtime::FilterDesign<double>& d) {
+    runtime::FilterDesign<float> f;
+    f.family = d.family, f.omega_c_rad_s = float(d.omega_c_rad_s), f.zeta = float(d.zeta), f.a_rad_s = float(d.a_rad_s);
+    f.v = float(d.v), f.w_rad_s = float(d.w_rad_s), f.gain = float(d.gain), f.zero_rad_s = float(d.zero_rad_s), f.pole_rad_s = float(d.pole_rad_s);
+    f.pole_pairs = d.pole_pairs;
+    for (int k = 0; k < runtime::max_pole_pairs; ++k) f.pole_omega_rad_s[k] = float(d.pole_omega_rad_s[k]), f.pole_zeta[k] = float(d.pole_zeta[k]);
+    for (int k = 0; k + 2 < runtime::max_pole_pairs; ++k) f.zero_c_rad_s[k] = float(d.zero_c_rad_s[k]), f.zero_d_rad2_s2[k] = float(d.zero_d_rad2_s2[k]);
+    return f;
+  };
+  for (auto family : {runtime::FilterFamily::pole_zero, runtime::FilterFamily::higher_order}) {
+    const auto d1 = runtime::lookup_design(design_tables(), family, 0.331, 0.31, 1e-6).design;
+    const auto d2 = runtime::lookup_design(design_tables(), family, 0.310, 0.65, 1e-6).design;
+    const runtime::RetuneMap in_double = runtime::sea_retune_map(d1, d2, 0.310, 0.65, 0.05);
+    const runtime::RetuneMap in_float = runtime::sea_retune_map(to_float(d1), to_float(d2), 0.310f, 0.65f, 0.05f);
+    REQUIRE((in_double.valid && in_float.valid));
+    double largest = 0.0, worst = 0.0;
+    for (int i = 0; i < runtime::filter_state_count; ++i)
+      for (int j = 0; j < runtime::filter_state_count; ++j)
+        largest = std::max(largest, std::fabs(in_double.m[i][j])), worst = std::max(worst, std::fabs(in_double.m[i][j] - in_float.m[i][j]));
+    INFO("family " << int(family) << ": largest entry " << largest << ", float off by " << worst);
+    CHECK(worst < 1e-3 * largest);
+  }
+}
+
+// The start-up re-design measured on this record (pole-zero's at 128 s: its estimates moved
+// from ωp 0.331, Ap 0.31 m to 0.310, 0.65 m), here at 700 s, the power-on's transients long
+// gone. After it the filter should run on as the new design would have from power-on: that
+// design's own output on the same samples is the reference. Mapped for a sine at ωp
+// (DiscreteHeaveFilter::retune) the states leave a slow excursion of the design's slowest
+// modes: 0.26 / 0.13 m RMS over the next 300 s, largest 0.59 / 0.59 m (pole-zero / the higher
+// order). Mapped for the sea: 0.024 / 0.040 m, largest 0.051 / 0.156 m (measured).
+TEST_CASE("a re-design on a 20-s swell: states mapped for the sea run on as the new design's own, those mapped for a sine do not") {
+  const sim::Scenario s = swell(3, 0.0);
+  const sim::Trial trial = sim::run_trial(s);
+  std::vector<double> u(trial.accelerometer_m_s2.size());
+  for (std::size_t k = 0; k < u.size(); ++k) u[k] = trial.accelerometer_m_s2[k] - s.imu.gravity_m_s2;
+  const double ts = 1.0 / s.sample_rate_hz, wp1 = 0.331, ap1 = 0.31, wp2 = 0.310, ap2 = 0.65;
+  const std::size_t at = std::size_t(700.0 * s.sample_rate_hz), end = std::size_t(1000.0 * s.sample_rate_hz);
+  for (auto family : {runtime::FilterFamily::pole_zero, runtime::FilterFamily::higher_order}) {
+    const auto d1 = runtime::lookup_design(design_tables(), family, wp1, ap1, 1e-6).design;
+    const auto d2 = runtime::lookup_design(design_tables(), family, wp2, ap2, 1e-6).design;
+    const auto c1 = runtime::make_coefficients(d1, ts, wp1), c2 = runtime::make_coefficients(d2, ts, wp2);
+    REQUIRE((c1.valid && c2.valid));
+    std::vector<double> own(end), sea(end), sine(end);
+    runtime::DiscreteHeaveFilter<double> reference, for_sea, for_sine;
+    for (std::size_t k = 0; k < end; ++k) {
+      if (k == at) {
+        runtime::apply_retune_map(runtime::sea_retune_map(d1, d2, wp2, ap2, 0.05), for_sea, c2);
+        for_sine.retune(d1, d2, c2, wp2);
+      }
+      own[k] = reference.step(c2, u[k]).heave_m;
+      sea[k] = for_sea.step(k < at ? c1 : c2, u[k]).heave_m;
+      sine[k] = for_sine.step(k < at ? c1 : c2, u[k]).heave_m;
+    }
+    double sea_peak = 0.0, sine_peak = 0.0;
+    for (std::size_t k = at; k < end; ++k)
+      sea_peak = std::max(sea_peak, std::fabs(sea[k] - own[k])), sine_peak = std::max(sine_peak, std::fabs(sine[k] - own[k]));
+    const double sea_rms = rms_between(sea, own, at, end), sine_rms = rms_between(sine, own, at, end);
+    INFO((family == runtime::FilterFamily::pole_zero ? "pole-zero" : "higher order") << ": from the new design's own output, "
+         << "mapped for the sea " << sea_rms << " m RMS, largest " << sea_peak << " m; for a sine " << sine_rms << ", " << sine_peak);
+    CHECK(sea_rms < 0.06);
+    CHECK(sea_peak < 0.2);
+    CHECK(sea_rms < 0.4 * sine_rms);
+    CHECK(sea_peak < 0.4 * sine_peak);
+    // Before the re-design both are the old design, bit for bit.
+    CHECK(sea[at - 1] == sine[at - 1]);
+  }
+}
+
+#ifndef HEAVEKIT_SANITIZED
+// The power-on on that swell, with an unknown turn-on bias of 0.03 m/s² (seed 3):
+// pole-zero's time to spec was 318 s (the excursion above, after its 128-s re-design), the
+// higher order's 189 s. With the sea's map: 64 and 82 s (measured), and the settled error
+// no worse.
+TEST_CASE("power-on on a 20-s swell: pole-zero and the higher order in spec within 3 minutes, where the sine's map took 5") {
+  const sim::Scenario s = swell(3, 0.03);
+  const sim::Trial trial = sim::run_trial(s);
+  sim::RunOptions o;
+  o.families = {Family::pole_zero};
+  o.higher_order = true;
+  o.sigma2_m2_s3 = 1e-6;
+  const auto mapped = sim::run_filters(design_tables(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+  o.sea_retune_map = false;
+  const auto sine = sim::run_filters(design_tables(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+  const std::vector<sim::Event> events{{"power_on", 0.0, 0.0, 0.0}};
+  const sim::Window window = sim::fixed_window(events, s.duration_s);
+  for (std::size_t i = 0; i < mapped.size(); ++i) {
+    INFO(mapped[i].name());
+    const auto now = sim::score_events(mapped[i].heave_m, trial.truth.heave_m, s.sample_rate_hz, events, false)[0];
+    const auto before = sim::score_events(sine[i].heave_m, trial.truth.heave_m, s.sample_rate_hz, events, false)[0];
+    INFO("time to spec " << now.time_to_spec_s << " s (mapped for a sine: " << before.time_to_spec_s << " s)");
+    CHECK(now.time_to_spec_s <= 180.0);
+    CHECK(before.time_to_spec_s > 180.0);
+    const double fixed = sim::rms_over(mapped[i].heave_m, trial.truth.heave_m, s.sample_rate_hz, window, false);
+    const double fixed_before = sim::rms_over(sine[i].heave_m, trial.truth.heave_m, s.sample_rate_hz, window, false);
+    CHECK(fixed <= 1.03 * fixed_before);
+  }
+}
+#endif
