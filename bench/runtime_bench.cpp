@@ -157,6 +157,26 @@ BENCHMARK(BM_SmallStepWatchDesign)->Unit(benchmark::kMicrosecond);
 }  // namespace
 
 namespace {
+// One re-design's state map for the sea (retune_map.h): pole-zero's start-up designs on a
+// 20-s swell (0), the higher order's (1), in T; a re-design runs it once.
+template <class T>
+void BM_SeaRetuneMap(benchmark::State& state) {
+  using namespace heavekit::runtime;
+  static const DesignTableView view = view_with_higher_order<heavekit::tables::Table, heavekit::tables::higher_order::Table>();
+  const FilterFamily family = state.range(0) ? FilterFamily::higher_order : FilterFamily::pole_zero;
+  const FilterDesign<T> from = lookup_design(view, family, T(0.331), T(0.31), T(1e-6)).design;
+  const FilterDesign<T> to = lookup_design(view, family, T(0.310), T(0.65), T(1e-6)).design;
+  T amplitude = T(0.65);
+  for (auto _ : state) {
+    amplitude += T(1e-6);
+    benchmark::DoNotOptimize(sea_retune_map(from, to, T(0.310), amplitude, T(0.05)));
+  }
+}
+BENCHMARK_TEMPLATE(BM_SeaRetuneMap, double)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_SeaRetuneMap, float)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+}  // namespace
+
+namespace {
 // The same with the higher-order family (its table attached), on the same input.
 void BM_AdaptiveHigherOrderStep(benchmark::State& state) {
   using namespace heavekit::runtime;
