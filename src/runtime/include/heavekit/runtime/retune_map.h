@@ -16,8 +16,8 @@
 // S(ω) the states' responses to a unit acceleration phasor (state_response), Φ_aa the
 // acceleration spectrum of a JONSWAP heave spectrum (γ 3.3) at the sea's ωp with variance
 // Ap²/2, and R = rest_fraction · diag(C_oo) + σ_b² e_l e_lᵀ: a constant bias is l in both
-// designs (l = ω₁²/D₁ · u is 1 at DC), so it passes unchanged. On a sine at ωp the map is
-// the sine's within rest_fraction; from a design to itself it is the identity.
+// designs (l = ω₁²/D₁ · u is 1 at DC), so it passes unchanged. From a design to itself the
+// map is the identity.
 // M is linear, so the transient correction's basis copies take the same map as the filter
 // and the correction's superposition still holds (transient_correction.h).
 //
@@ -71,8 +71,8 @@ T jonswap_shape(T r, T gamma) noexcept {
 
 // In T: on a single-precision controller the map is float work (in software double it was 14.6 M
 // instructions on an M4F, one sample's 87 ms, measured). The covariances are normalized by
-// their diagonal before the factorization, and the rest keeps that well conditioned (≤ 1 +
-// 1/rest_fraction), so float serves.
+// their diagonal before the factorization, and the rest keeps that well conditioned (at most
+// n (1 + 1/rest_fraction) over n states in use), so float serves.
 template <class T>
 RetuneMap sea_retune_map(const FilterDesign<T>& from, const FilterDesign<T>& to, T omega_p_rad_s, T amplitude_m, T bias_sd_m_s2,
                          const RetuneMapOptions& o = {}) noexcept {
