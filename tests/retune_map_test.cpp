@@ -17,12 +17,8 @@ using namespace heavekit;
 namespace {
 
 const runtime::DesignTableView& design_tables() {
-  static const runtime::HigherOrderTableView higher = runtime::view_of_higher_order<heavekit::tables::higher_order::Table>();
-  static const runtime::DesignTableView view = [] {
-    runtime::DesignTableView v = runtime::view_of<heavekit::tables::Table>();
-    v.higher_order = &higher;
-    return v;
-  }();
+  static const runtime::DesignTableView view =
+      runtime::view_with_higher_order<heavekit::tables::Table, heavekit::tables::higher_order::Table>();
   return view;
 }
 
@@ -65,22 +61,15 @@ TEST_CASE("the sea's state map is the identity from a design to itself, for ever
 }
 
 // In float (what an M4F computes) the map is the double one's within 1e-3 of its largest entry
-// (measured: 5e-5 and 2.2e-4 of it, the higher order and pole-zero).
+// (measured: 1.1e-5 and 1.0e-4 of it, the higher order and pole-zero).
 TEST_CASE("the sea's state map in float is the double one's") {
-  auto to_float = [](const runtime::FilterDesign<double>& d) {
-    runtime::FilterDesign<float> f;
-    f.family = d.family, f.omega_c_rad_s = float(d.omega_c_rad_s), f.zeta = float(d.zeta), f.a_rad_s = float(d.a_rad_s);
-    f.v = float(d.v), f.w_rad_s = float(d.w_rad_s), f.gain = float(d.gain), f.zero_rad_s = float(d.zero_rad_s), f.pole_rad_s = float(d.pole_rad_s);
-    f.pole_pairs = d.pole_pairs;
-    for (int k = 0; k < runtime::max_pole_pairs; ++k) f.pole_omega_rad_s[k] = float(d.pole_omega_rad_s[k]), f.pole_zeta[k] = float(d.pole_zeta[k]);
-    for (int k = 0; k + 2 < runtime::max_pole_pairs; ++k) f.zero_c_rad_s[k] = float(d.zero_c_rad_s[k]), f.zero_d_rad2_s2[k] = float(d.zero_d_rad2_s2[k]);
-    return f;
-  };
   for (auto family : {runtime::FilterFamily::pole_zero, runtime::FilterFamily::higher_order}) {
     const auto d1 = runtime::lookup_design(design_tables(), family, 0.331, 0.31, 1e-6).design;
     const auto d2 = runtime::lookup_design(design_tables(), family, 0.310, 0.65, 1e-6).design;
     const runtime::RetuneMap in_double = runtime::sea_retune_map(d1, d2, 0.310, 0.65, 0.05);
-    const runtime::RetuneMap in_float = runtime::sea_retune_map(to_float(d1), to_float(d2), 0.310f, 0.65f, 0.05f);
+    const auto f1 = runtime::lookup_design(design_tables(), family, 0.331f, 0.31f, 1e-6f).design;
+    const auto f2 = runtime::lookup_design(design_tables(), family, 0.310f, 0.65f, 1e-6f).design;
+    const runtime::RetuneMap in_float = runtime::sea_retune_map(f1, f2, 0.310f, 0.65f, 0.05f);
     REQUIRE((in_double.valid && in_float.valid));
     double largest = 0.0, worst = 0.0;
     for (int i = 0; i < runtime::filter_state_count; ++i)

@@ -237,9 +237,8 @@ void add_realized_limit(nlohmann::json& report, const limit::LimitOptions& optio
                  "(sim/realized_limit.h)"}};
   if (offline && report.contains("fixed_window_vs_offline_smoother_s")) {
     const auto& w = report["fixed_window_vs_offline_smoother_s"];
-    const sim::RealizedLimit s = sim::realized_limit(options, motion, offline->heave_m, rate, w[0].get<double>(), w[1].get<double>(),
-                                                     sim::RealizedLimitOptions{}, false);
-    report["causal_limit"]["realized"]["fir_rms_fixed_window_vs_offline_smoother_m"] = number(s.rms_m);
+    report["causal_limit"]["realized"]["fir_rms_fixed_window_vs_offline_smoother_m"] =
+        number(sim::realized_rms_against(r, offline->heave_m, rate, w[0].get<double>(), w[1].get<double>()));
   }
   for (auto& [name, f] : report["filters"].items()) {
     (void)name;

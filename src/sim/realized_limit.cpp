@@ -82,22 +82,31 @@ RealizedLimit realized_limit(limit::LimitOptions limit, const std::vector<double
     for (std::size_t i = 0; i < m; ++i) sum += motion_m_s2[j * m + i];
     u[j] = sum / static_cast<double>(m);
   }
+  r.estimate_m = convolve(u, h);
+  const std::size_t history = h.size() - 1;
+  const double first_centre_s = (static_cast<double>(history * m) + 0.5 * static_cast<double>(m - 1)) / sample_rate_hz;
+  r.begin_s = std::max(begin_s, history < blocks ? first_centre_s : end_s);
+  r.end_s = end_s;
+  r.rms_m = realized_rms_against(r, heave_m, sample_rate_hz, begin_s, end_s, remove_reference_mean);
+  return r;
+}
+
+double realized_rms_against(const RealizedLimit& r, const std::vector<double>& heave_m, double sample_rate_hz, double begin_s,
+                            double end_s, bool remove_reference_mean) {
+  const std::size_t m = r.block_samples, blocks = r.estimate_m.size(), history = static_cast<std::size_t>(std::max(r.taps, 1) - 1);
+  if (m == 0 || heave_m.size() < blocks * m)
+    throw std::invalid_argument("heave_m must cover the FIR's " + std::to_string(blocks * m) + " samples, got " + std::to_string(heave_m.size()));
   auto centre_s = [&](std::size_t j) { return (static_cast<double>(j * m) + 0.5 * static_cast<double>(m - 1)) / sample_rate_hz; };
   auto truth = [&](std::size_t j) {
     const std::size_t first = j * m + (m - 1) / 2;
     return m % 2 == 1 ? heave_m[first] : 0.5 * (heave_m[first] + heave_m[first + 1]);
   };
-  const std::size_t history = h.size() - 1;
-  double sum2 = 0.0;
+  double sum = 0.0, sum2 = 0.0, reference_sum = 0.0;
   std::size_t scored = 0;
-  r.begin_s = std::max(begin_s, history < blocks ? centre_s(history) : end_s);
-  r.end_s = end_s;
-  const std::vector<double> estimate = convolve(u, h);
-  double sum = 0.0, reference_sum = 0.0;
   for (std::size_t j = history; j < blocks; ++j) {
     const double t = centre_s(j);
     if (t < begin_s || t >= end_s) continue;
-    const double e = estimate[j] - truth(j);
+    const double e = r.estimate_m[j] - truth(j);
     sum += e, sum2 += e * e, reference_sum += truth(j);
     ++scored;
   }
@@ -105,8 +114,7 @@ RealizedLimit realized_limit(limit::LimitOptions limit, const std::vector<double
     const double c = reference_sum / static_cast<double>(scored);
     sum2 += 2.0 * c * sum + static_cast<double>(scored) * c * c;
   }
-  r.rms_m = scored ? std::sqrt(std::max(sum2, 0.0) / static_cast<double>(scored)) : NAN;
-  return r;
+  return scored ? std::sqrt(std::max(sum2, 0.0) / static_cast<double>(scored)) : NAN;
 }
 
 }  // namespace heavekit::sim

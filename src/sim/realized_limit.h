@@ -48,6 +48,7 @@ struct RealizedLimit {
   std::size_t block_samples = 0;
   int taps = 0;
   double begin_s = 0.0, end_s = 0.0;  // the window scored: the one asked for, from where the FIR has its history
+  std::vector<double> estimate_m;     // the FIR's heave, one per block (valid from block taps − 1)
 };
 
 // `limit`: the sea and sensor of the record (its grid and FIR settings are set here);
@@ -58,5 +59,10 @@ struct RealizedLimit {
 RealizedLimit realized_limit(limit::LimitOptions limit, const std::vector<double>& motion_m_s2, const std::vector<double>& heave_m,
                              double sample_rate_hz, double begin_s, double end_s, const RealizedLimitOptions& options = {},
                              bool remove_reference_mean = false);
+
+// The same FIR's estimate scored against another heave record of the same rate over
+// [begin_s, end_s) (what replay calls the offline smoother, say): RMS, NaN if no block is in it.
+double realized_rms_against(const RealizedLimit& r, const std::vector<double>& heave_m, double sample_rate_hz, double begin_s,
+                            double end_s, bool remove_reference_mean = false);
 
 }  // namespace heavekit::sim

@@ -30,6 +30,7 @@
 #include <complex>
 
 #include "heavekit/runtime/discrete_filter.h"
+#include "heavekit/runtime/jonswap_density.h"
 #include "heavekit/runtime/small_matrix.h"
 
 namespace heavekit::runtime {
@@ -60,13 +61,6 @@ void state_response_vector(const FilterDesign<T>& d, T omega, std::complex<T> (&
   s[filter_state_count - 1] = std::complex<T>(T(0), omega) * r.x;
 }
 
-// JONSWAP heave density at ω/ωp = r, unnormalized.
-template <class T>
-T jonswap_shape(T r, T gamma) noexcept {
-  const T sigma = r <= T(1) ? T(0.07) : T(0.09), r2 = r * r, x = (r - T(1)) / sigma;
-  const T pm = std::exp(T(-1.25) / (r2 * r2)) / (r2 * r2 * r);
-  return x * x < T(60) ? pm * std::exp(std::log(gamma) * std::exp(T(-0.5) * x * x)) : pm;  // γ^e^(−x²/2), 1 beyond 7.7σ
-}
 }  // namespace detail
 
 // In T: on a single-precision controller the map is float work (in software double it was 14.6 M
@@ -95,7 +89,7 @@ RetuneMap sea_retune_map(const FilterDesign<T>& from, const FilterDesign<T>& to,
   const T first = std::exp(lo + T(0.5) * step), ratio = std::exp(step);
   T r = first;
   for (int k = 0; k < points; ++k, r *= ratio) {
-    shape[k] = detail::jonswap_shape(r, gamma);
+    shape[k] = jonswap_density(r, gamma);
     total += shape[k] * r * step;
   }
   const T scale = amplitude_m * amplitude_m / T(2) / (total * wp);  // heave variance Ap²/2

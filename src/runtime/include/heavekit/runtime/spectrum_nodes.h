@@ -6,6 +6,7 @@
 #include <complex>
 #include <cstddef>
 
+#include "heavekit/runtime/jonswap_density.h"
 #include "heavekit/runtime/numbers.h"
 #include "heavekit/runtime/sea_model_fit.h"
 #include "heavekit/runtime/sea_state_estimator.h"
@@ -79,10 +80,7 @@ bool measured_nodes(const SeaStateEstimator<T, N>& estimator, double omega_p, do
 inline SeaModel jonswap_shape(double gamma) noexcept {
   SpectrumNodes<observer_nodes> nodes;
   nodes.low_rad_s = 0.3, nodes.high_rad_s = 6.0;
-  fill_log_nodes(nodes, [gamma](double w) {
-    const double sigma = w <= 1.0 ? 0.07 : 0.09, r = std::exp(-(w - 1.0) * (w - 1.0) / (2.0 * sigma * sigma));
-    return pi * std::pow(w, -5.0) * std::exp(-1.25 / (w * w * w * w)) * std::pow(gamma, r);
-  });
+  fill_log_nodes(nodes, [gamma](double w) { return jonswap_density(w, gamma, pi); });
   SeaModelFitter<observer_nodes> fitter;
   SeaModelFitOptions fo;
   fo.lowpass_ratio = 2.0;
