@@ -219,17 +219,36 @@ TEST_CASE("changing seas: followed from the newest half window - a calm sea grow
     o.follow_sea_changes = false;
     const auto full_only = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
     o.follow_sea_changes = true;
+    o.jump_retune = false;
+    const auto warmed_up = sim::run_filters(tables.view(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+    o.jump_retune = true;
     for (std::size_t i = 0; i < 2; ++i) {
       const double now = rms(followed[i].heave_m, trial.truth.heave_m, 1800, 2700, s.sample_rate_hz);
       const double before = rms(full_only[i].heave_m, trial.truth.heave_m, 1800, 2700, s.sample_rate_hz);
       WARN("sea-state-change, " << followed[i].name() << ": " << now << " m RMS over 1800-2700 s (" << before
                                 << " m with the full window's test alone)");
       CHECK(now < before);
-      if (followed[i].higher_order) CHECK(now < 0.9 * before);  // 0.121 against 0.153 m (measured)
+      if (followed[i].higher_order) CHECK(now < 0.9 * before);  // 0.079 against 0.129 m (measured)
       CHECK(followed[i].bias_steps_detected == 0);
       CHECK(followed[i].sea_changes_followed == 1);
       CHECK(full_only[i].sea_changes_followed == 0);
     }
+    // The higher order retunes on the jumps its output agrees with, where it warmed each design
+    // up (AdaptiveOptions::jump_retune_agreement): 0.079 / 0.36 m against 0.121 / 0.52 m, RMS /
+    // peak over 1800-2700 s (pole-zero, which retunes anyway: 0.075 / 0.26 m; measured).
+    REQUIRE(followed[1].higher_order);
+    const double retuned = rms(followed[1].heave_m, trial.truth.heave_m, 1800, 2700, s.sample_rate_hz);
+    const double warmed = rms(warmed_up[1].heave_m, trial.truth.heave_m, 1800, 2700, s.sample_rate_hz);
+    const double retuned_peak = peak(followed[1].heave_m, trial.truth.heave_m, 1800, 2700, s.sample_rate_hz);
+    const double warmed_peak = peak(warmed_up[1].heave_m, trial.truth.heave_m, 1800, 2700, s.sample_rate_hz);
+    WARN("sea-state-change, the higher order retuned on jumps: " << retuned << " m RMS, peak " << retuned_peak << " m (warmed up: "
+                                                                << warmed << ", " << warmed_peak << " m)");
+    CHECK(retuned < 0.8 * warmed);
+    CHECK(retuned_peak < 0.8 * warmed_peak);
+    CHECK(rms(followed[1].heave_m, trial.truth.heave_m, 3000, 5400, s.sample_rate_hz) <
+          1.02 * rms(warmed_up[1].heave_m, trial.truth.heave_m, 3000, 5400, s.sample_rate_hz));
+    CHECK(std::fabs(rms(followed[0].heave_m, trial.truth.heave_m, 0, 5400, s.sample_rate_hz) -
+                    rms(warmed_up[0].heave_m, trial.truth.heave_m, 0, 5400, s.sample_rate_hz)) < 1e-9);  // pole-zero untouched
   }
   sim::Scenario s = sim::scenario("paper-table1");
   s.sea.systems[0] = {0.3, 2 * M_PI / 8.0, 3.3};
@@ -246,7 +265,7 @@ TEST_CASE("changing seas: followed from the newest half window - a calm sea grow
     const double over = rms(run.heave_m, trial.truth.heave_m, 1200, 1860, s.sample_rate_hz);
     WARN("calm to Hs 8 m in 60 s, " << run.name() << ": " << over << " m RMS over 1200-1860 s, peak "
                                     << peak(run.heave_m, trial.truth.heave_m, 1200, 1860, s.sample_rate_hz) << " m");
-    CHECK(over < (run.higher_order ? 0.5 : 0.28));  // 0.38 and 0.21 m (measured; 0.82 and 0.31 before)
+    CHECK(over < (run.higher_order ? 0.5 : 0.28));  // 0.36 and 0.17 m (measured; 0.82 and 0.31 before)
     CHECK(run.bias_steps_detected == 0);
   }
 }

@@ -96,6 +96,16 @@ struct AdaptiveOptions {
   // use or the one warming up) gets a short warm-up, and abandons a warm-up for a design it has left.
   T jump_fraction = T(0.1);
   T jump_warm_up_time_constants = T(1.5);
+  // A family that warms up (the higher order) retunes at once instead, through the sea map, on
+  // a jump after settling whose new estimate agrees with the output's own heave: its RMS over
+  // the last minute within a factor jump_retune_agreement of Ap/√2 either way (0: never). A
+  // warm-up then lags a changing sea: on sea-state-change each new design waited out one while
+  // the estimate moved from 0.78 to 0.54 rad/s, its error 0.52 m at 2150 s against pole-zero's
+  // 0.26 m; retuned, 0.36 m (the largest now comes before the estimator sees the change). A
+  // jump the output disagrees with is an estimate behind its sea: a calm sea growing to Hs 8 m
+  // in a minute first read Ap 0.22 m under 2 m of heave, and that retune peaked at 4.7 m
+  // (measured); it warms up as before.
+  T jump_retune_agreement = T(2);
   // heave_settling holds through a start-up warm-up only while its take-over would move the
   // output by more than this share of the spec max(5 cm, 5 % Ap): the RMS over a wave period
   // of the shadow's heave less the output's. A take-over that moves it by less leaves the
@@ -175,6 +185,8 @@ class AdaptiveHeaveFilter {
     bias_step_left_ = T(0);
     last_bias_step_m_s2_ = last_bias_step_sample_ = T(0);
     bias_step_open_ = bias_step_episode_ = false;
+    heave_ms_m2_ = T(0);
+    heave_ms_alpha_ = T(1) / (heave_ms_time_constant_s * o_.sample_rate_hz);
     corrector_.configure(o_.transients, o_.sample_rate_hz);
     detector_.configure(o_.bias_steps, o_.sample_rate_hz, o_.sigma2);
     SmallStepWatchOptions watch = o_.small_steps;
@@ -290,6 +302,7 @@ class AdaptiveHeaveFilter {
       samples_since_start_ = 0;  // the next sample starts a power-on correction
       out = {T(0), T(0)};
     }
+    heave_ms_m2_ += heave_ms_alpha_ * (out.heave_m * out.heave_m - heave_ms_m2_);
     drift_[0].add(drift_alpha_ * (out.heave_m - drift_[0].value));
     drift_[1].add(drift_alpha_ * (drift_[0].value - drift_[1].value));
     if (std::fabs(drift_[1].value) > drift_limit_) status |= heave_drift;
@@ -507,6 +520,17 @@ class AdaptiveHeaveFilter {
            std::fabs(amplitude - from_amplitude) > T(2) * o_.jump_fraction * from_amplitude;
   }
 
+  // jump_retune_agreement: a jump after settling, in a family that warms up, that the output's
+  // heave agrees with. estimator_settling_ is the last published estimate's status.
+  bool retunes_on_jump(T omega_p, T amplitude) const noexcept {
+    if (!(o_.jump_retune_agreement > T(0)) || !shadow_always() || o_.redesign != Redesign::automatic || !o_.bumpless ||
+        !o_.sea_retune_map || samples_since_start_ == 0 || estimator_settling_ || bias_step_correcting() ||
+        !jumped(omega_p, amplitude, designed_omega_p_, designed_amplitude_))
+      return false;
+    const T sea_ms = amplitude * amplitude / T(2), k2 = o_.jump_retune_agreement * o_.jump_retune_agreement;
+    return heave_ms_m2_ * k2 > sea_ms && heave_ms_m2_ < sea_ms * k2;
+  }
+
   bool moved(T omega_p, T amplitude) const noexcept {
     return std::fabs(omega_p - designed_omega_p_) > o_.redesign_tolerance * designed_omega_p_ ||
            std::fabs(amplitude - designed_amplitude_) > o_.redesign_tolerance * designed_amplitude_;
@@ -519,9 +543,11 @@ class AdaptiveHeaveFilter {
     if (!c.valid) return;
     // While a warm-up runs, every request waits for it or abandons it: a retune then would be
     // lost at the take-over.
-    const bool warming = shadow_left_ > T(0);
-    const bool shadow = warming || shadow_always() ||
-                        (o_.redesign == Redesign::automatic && jumped(omega_p, amplitude, designed_omega_p_, designed_amplitude_));
+    bool warming = shadow_left_ > T(0);
+    if (retunes_on_jump(omega_p, amplitude) && warming) shadow_left_ = T(0), warming = false, pending_ = false;
+    const bool shadow = !retunes_on_jump(omega_p, amplitude) &&
+                        (warming || shadow_always() ||
+                         (o_.redesign == Redesign::automatic && jumped(omega_p, amplitude, designed_omega_p_, designed_amplitude_)));
     // Not while settling: the design in use is then a start-up guess (the sea's defaults or a
     // first estimate), and waiting minutes on it costs more than a transient that settling covers.
     // With the power-on correction the start-up estimate is good within minutes: the sea
@@ -629,6 +655,8 @@ class AdaptiveHeaveFilter {
   T coast_heave_ = T(0), coast_rate_ = T(0), coast_offset_ = T(0);  // at the start of the current gap
   T last_good_u_ = T(0);
   CompensatedState<T> drift_[2];  // the heave estimate, low-passed twice at ωc/2
+  static constexpr T heave_ms_time_constant_s = T(60);
+  T heave_ms_m2_ = T(0), heave_ms_alpha_ = T(1);  // the output's mean square over the last minute (jump_retune_agreement)
   T drift_alpha_ = T(0), drift_limit_ = T(1e30);  // set with each design
   std::size_t rejected_ = 0, consecutive_ = 0, samples_since_start_ = 0;
   bool refused_ = false;
