@@ -22,11 +22,11 @@ const runtime::DesignTableView& design_tables() {
   return view;
 }
 
-// The issue's power-on sea at Tp 20 s, as `simulate --hs 4 --tp 20 --vessel none --sigma2 1e-6
-// --bias B --duration 1200 --seed S` builds it (on paper-table1's IMU otherwise: its quantization).
-sim::Scenario swell(std::uint64_t seed, double bias_m_s2) {
+// The issue's power-on sea, as `simulate --hs 4 --tp TP --vessel none --sigma2 1e-6 --bias B
+// --duration 1200 --seed S` builds it (on paper-table1's IMU otherwise: its quantization).
+sim::Scenario swell(std::uint64_t seed, double bias_m_s2, double tp_s = 20.0) {
   sim::Scenario s = sim::scenario("paper-table1");
-  s.sea.systems[0] = {4.0, sea::omega_p_from_period(20.0), 3.3};
+  s.sea.systems[0] = {4.0, sea::omega_p_from_period(tp_s), 3.3};
   s.vessel.enabled = false;
   s.imu.sigma2_m2_s3 = 1e-6;
   s.imu.bias_m_s2 = bias_m_s2;
@@ -153,5 +153,32 @@ TEST_CASE("power-on on a 20-s swell: pole-zero and the higher order in spec with
     const double fixed_before = sim::rms_over(sine[i].heave_m, trial.truth.heave_m, s.sample_rate_hz, window, false);
     CHECK(fixed <= 1.03 * fixed_before);
   }
+}
+
+// The higher order's power-on on the 11 s sea, seed 3: the 256-s window's estimate jumped (ωp
+// 0.70 → 0.66 rad/s, Ap 0.78 → 1.26 m), and its warm-up kept the first, 22 % high, design 60 s
+// more, at 0.13 m RMS; time to spec 298 s. Retuned at the jump its output agrees with
+// (AdaptiveOptions::jump_retune_agreement): 19 s (measured).
+TEST_CASE("power-on on an 11 s sea: the higher order retunes at the start's jump, in spec within 3 minutes where its warm-up took 5") {
+  const sim::Scenario s = swell(3, 0.03, 11.0);
+  const sim::Trial trial = sim::run_trial(s);
+  sim::RunOptions o;
+  o.families = {};
+  o.higher_order = true;
+  o.sigma2_m2_s3 = 1e-6;
+  const auto retuned = sim::run_filters(design_tables(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+  o.jump_retune = false;
+  const auto warmed = sim::run_filters(design_tables(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+  REQUIRE(retuned.size() == 1);
+  REQUIRE(retuned[0].higher_order);
+  const std::vector<sim::Event> events{{"power_on", 0.0, 0.0, 0.0}};
+  const auto now = sim::score_events(retuned[0].heave_m, trial.truth.heave_m, s.sample_rate_hz, events, false)[0];
+  const auto before = sim::score_events(warmed[0].heave_m, trial.truth.heave_m, s.sample_rate_hz, events, false)[0];
+  INFO("time to spec " << now.time_to_spec_s << " s (warmed up: " << before.time_to_spec_s << " s)");
+  CHECK(now.time_to_spec_s <= 180.0);
+  CHECK(before.time_to_spec_s > 180.0);
+  const sim::Window window = sim::fixed_window(events, s.duration_s);
+  CHECK(sim::rms_over(retuned[0].heave_m, trial.truth.heave_m, s.sample_rate_hz, window, false) <=
+        1.03 * sim::rms_over(warmed[0].heave_m, trial.truth.heave_m, s.sample_rate_hz, window, false));
 }
 #endif

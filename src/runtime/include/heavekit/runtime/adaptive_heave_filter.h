@@ -97,14 +97,16 @@ struct AdaptiveOptions {
   T jump_fraction = T(0.1);
   T jump_warm_up_time_constants = T(1.5);
   // A family that warms up (the higher order) retunes at once instead, through the sea map, on
-  // a jump after settling whose new estimate agrees with the output's own heave: its RMS over
-  // the last minute within a factor jump_retune_agreement of Ap/√2 either way (0: never). A
-  // warm-up then lags a changing sea: on sea-state-change each new design waited out one while
-  // the estimate moved from 0.78 to 0.54 rad/s, its error 0.52 m at 2150 s against pole-zero's
-  // 0.26 m; retuned, 0.36 m (the largest now comes before the estimator sees the change). A
-  // jump the output disagrees with is an estimate behind its sea: a calm sea growing to Hs 8 m
-  // in a minute first read Ap 0.22 m under 2 m of heave, and that retune peaked at 4.7 m
-  // (measured); it warms up as before.
+  // a jump whose new estimate agrees with the output's own heave: its RMS over the last minute
+  // within a factor jump_retune_agreement of Ap/√2 either way (0: never). A warm-up lags a
+  // changing sea: on sea-state-change each new design waited out one while the estimate moved
+  // from 0.78 to 0.54 rad/s, its error 0.52 m at 2150 s against pole-zero's 0.26 m; retuned,
+  // 0.36 m (the largest now comes before the estimator sees the change). And a start's: on an
+  // 11 s sea the 256-s window's estimate moved ωp 0.70 → 0.66 and Ap 0.78 → 1.26 m, and the
+  // warm-up kept the first, 22 % high, design 60 s more, at 0.13 m (time to spec 298 s;
+  // retuned, 19 s). A jump the output disagrees with is an estimate behind its sea: a calm sea
+  // growing to Hs 8 m in a minute first read Ap 0.22 m under 2 m of heave, and that retune
+  // peaked at 4.7 m (measured); it warms up as before.
   T jump_retune_agreement = T(2);
   // heave_settling holds through a start-up warm-up only while its take-over would move the
   // output by more than this share of the spec max(5 cm, 5 % Ap): the RMS over a wave period
@@ -520,11 +522,11 @@ class AdaptiveHeaveFilter {
            std::fabs(amplitude - from_amplitude) > T(2) * o_.jump_fraction * from_amplitude;
   }
 
-  // jump_retune_agreement: a jump after settling, in a family that warms up, that the output's
-  // heave agrees with. estimator_settling_ is the last published estimate's status.
+  // jump_retune_agreement: a jump, in a family that warms up, that the output's heave agrees
+  // with. (Before the filter counts as settled every design is retuned to anyway: redesign.)
   bool retunes_on_jump(T omega_p, T amplitude) const noexcept {
     if (!(o_.jump_retune_agreement > T(0)) || !shadow_always() || o_.redesign != Redesign::automatic || !o_.bumpless ||
-        !o_.sea_retune_map || samples_since_start_ == 0 || estimator_settling_ || bias_step_correcting() ||
+        !o_.sea_retune_map || samples_since_start_ == 0 || bias_step_correcting() ||
         !jumped(omega_p, amplitude, designed_omega_p_, designed_amplitude_))
       return false;
     const T sea_ms = amplitude * amplitude / T(2), k2 = o_.jump_retune_agreement * o_.jump_retune_agreement;
