@@ -44,6 +44,40 @@ TEST_CASE("the runtime fit follows a JONSWAP spectrum over its flanks and tail, 
   }
 }
 
+// A spectrum no fit of the model's form passes (observer_redesign.h): one narrow band, as a
+// short window of a flume's narrow peak reads. With no model to keep, the re-design adopts the
+// JONSWAP shape at the estimated ωp and Ap, not the model in use (the default sea's); with one,
+// it keeps that.
+TEST_CASE("a spectrum the fit cannot follow: the JONSWAP shape at the estimated sea, unless there is a model to keep") {
+  using Job = runtime::ObserverRedesign<double, runtime::observer_nodes>;
+  const double omega_p = 1.37, amplitude = 0.9;
+  Job job;
+  job.nodes.low_rad_s = 0.2 * omega_p, job.nodes.high_rad_s = 6.0;
+  runtime::fill_log_nodes(job.nodes, [&](double w) { return std::fabs(w / omega_p - 1.0) < 0.02 ? 1.0 : 0.0; });
+  job.omega_p = omega_p, job.amplitude = amplitude;
+  runtime::RedesignSettings settings;
+  settings.shape = runtime::jonswap_shape_default();
+  const runtime::SeaModel in_use = runtime::shape_at(settings.shape, 0.63, 1.0);  // the default sea's
+  job.model = in_use;
+  runtime::SeaModelFitter<runtime::observer_nodes> fitter;
+  job.run(fitter, settings);
+  INFO("fit misfit " << job.fit.misfit << ", m0 ratio of the best fit refused");
+  REQUIRE(job.outcome == Job::adopt);
+  REQUIRE(job.design.valid);
+  // The adopted model is the shape moved to ωp, with the heave variance Ap²/2.
+  CHECK(job.design.heave_rms_m == Approx(amplitude / std::sqrt(2.0)).epsilon(0.02));
+  const runtime::SeaModel expected = runtime::shape_at(settings.shape, omega_p, 1.0);
+  for (int k = 0; k < runtime::SeaModel::pairs; ++k) CHECK(job.model.log_omega[k] == Approx(expected.log_omega[k]));
+  CHECK(job.fit.misfit > 0.0);  // its own misfit on these nodes, reported (heave_model_misfit)
+  // A model to keep (measured, the sea not jumped): the spectrum is refused and the model stays.
+  Job keeping = job;
+  keeping.model = in_use;
+  keeping.keep_possible = true;
+  keeping.adopted_misfit = 1e-3;
+  keeping.run(fitter, settings);
+  CHECK(keeping.outcome != Job::adopt);
+}
+
 TEST_CASE("the compiled-in default JONSWAP shape is the runtime fit's, to the bit") {
   const runtime::SeaModel fitted = runtime::jonswap_shape(3.3), compiled = runtime::jonswap_shape_default();
   for (int i = 0; i < runtime::SeaModel::parameters; ++i) CHECK(compiled.parameter(i) == fitted.parameter(i));

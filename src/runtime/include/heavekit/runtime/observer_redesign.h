@@ -82,7 +82,16 @@ struct ObserverRedesign {
     // provisional spectrum's model kept as well, 0.0240 against 0.0246 m on constant-bias).
     if (keep_possible && kept.misfit <= s.switch_gain * best.misfit) return keep_model(kept);
     outcome = refuse;
-    if (!(best.misfit < HUGE_VAL) || !(best.m0_ratio > 0.5 && best.m0_ratio < 2.0)) return;
+    if (!(best.misfit < HUGE_VAL) || !(best.m0_ratio > 0.5 && best.m0_ratio < 2.0)) {
+      // No fit to trust, and no model to keep (none measured yet, or the sea has jumped from
+      // it): the JONSWAP shape at the estimated ωp and Ap, what the other families design for,
+      // rather than the default sea's or the old sea's model. On the flume record 4101_2 the
+      // fits of a narrow peak read misfits of 2–3 and m0 at 0.05–0.6 of the spectrum's, and
+      // the observer ran on its default sea's model until a fit passed: 21.2 → 20.4 mm
+      // against the camera, 2.4 → 1.7 mm against the two-sided estimate (measured). The
+      // model's own misfit is reported (heave_model_misfit beyond the limit).
+      if (keep_possible || !estimated_shape(fitter, s, best)) return;
+    }
     design = design_observer(best.model, s.design);
     if (!design.valid) return;
     InnovationStepTest<T>::step_signature(design, s.sample_rate_hz, signature);
@@ -92,6 +101,19 @@ struct ObserverRedesign {
   }
 
  private:
+  // The shape at omega_p scaled to the heave variance amplitude²/2, as the estimate has it
+  // (amplitude_variance_scale), into `into` with its misfit on the nodes.
+  bool estimated_shape(SeaModelFitter<Nodes>& fitter, const RedesignSettings& s, SeaModelFitResult& into) noexcept {
+    SeaModel m = shape_at(s.shape, omega_p, 1.0);
+    ObserverDesign sampled;
+    discretize_sea_model(m, s.design, sampled);  // its heave RMS, without a Riccati solve
+    if (!(sampled.heave_rms_m > 0.0) || !std::isfinite(sampled.heave_rms_m) || !(amplitude > 0.0)) return false;
+    m.log_gain += 0.5 * std::log(amplitude_variance_scale(amplitude, sampled.heave_rms_m));
+    into = fitter.assess(nodes, m, s.fit);
+    into.model = m;
+    return true;
+  }
+
   void keep_model(const SeaModelFitResult& kept) noexcept {
     fit = kept;
     outcome = keep;
