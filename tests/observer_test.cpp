@@ -64,6 +64,7 @@ TEST_CASE("a spectrum the fit cannot follow: the JONSWAP shape at the estimated 
   INFO("fit misfit " << job.fit.misfit << ", m0 ratio of the best fit refused");
   REQUIRE(job.outcome == Job::adopt);
   REQUIRE(job.design.valid);
+  CHECK(job.shape_fallback);  // the observer refits it at the next spectrum, not keeps it as a fit
   // The adopted model is the shape moved to ωp, with the heave variance Ap²/2.
   CHECK(job.design.heave_rms_m == Approx(amplitude / std::sqrt(2.0)).epsilon(0.02));
   const runtime::SeaModel expected = runtime::shape_at(settings.shape, omega_p, 1.0);
@@ -76,6 +77,7 @@ TEST_CASE("a spectrum the fit cannot follow: the JONSWAP shape at the estimated 
   keeping.adopted_misfit = 1e-3;
   keeping.run(fitter, settings);
   CHECK(keeping.outcome != Job::adopt);
+  CHECK_FALSE(keeping.shape_fallback);
 }
 
 TEST_CASE("the compiled-in default JONSWAP shape is the runtime fit's, to the bit") {

@@ -510,7 +510,9 @@ class HeaveObserver {
       refused_ = false;
       set_fit_error(j.fit);
       switch_to(j.model, j.design, &j.signature);
-      adopted_misfit_ = j.fit.misfit;
+      // A fall-back is no fit to keep unrefitted (the warm path keeps a model that fits as
+      // well as when adopted): each later spectrum is fitted again.
+      adopted_misfit_ = j.shape_fallback ? 0.0 : j.fit.misfit;
       measured_model_ = true;
       designed_omega_p_ = j.omega_p, designed_amplitude_ = j.amplitude;
     }

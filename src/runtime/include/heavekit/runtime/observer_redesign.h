@@ -44,6 +44,7 @@ struct ObserverRedesign {
   bool keep_possible = false;  // a model to keep, on the sea it was fitted to
   bool warm = false;           // fit from the model in use alone
   bool full_window = false, fitted = false;
+  bool shape_fallback = false;  // out: the model adopted is the estimated sea's JONSWAP shape, no fit
   SeaModel model;              // in: the model in use; out: the one to adopt
   SeaModelFitResult fit;       // out: the fit whose error is reported
   ObserverDesign design;       // out: the design to adopt
@@ -51,6 +52,7 @@ struct ObserverRedesign {
 
   void run(SeaModelFitter<Nodes>& fitter, const RedesignSettings& s) noexcept {
     fitted = false;
+    shape_fallback = false;
     const double peak = nodes_peak(nodes);
     // Cold (the JONSWAP shape at the measured peak) while young or after a jump; then warm,
     // from the model in use alone (a cold fit each time doubled the re-design's cost and
@@ -91,6 +93,7 @@ struct ObserverRedesign {
       // against the camera, 2.4 → 1.7 mm against the two-sided estimate (measured). The
       // model's own misfit is reported (heave_model_misfit beyond the limit).
       if (keep_possible || !estimated_shape(fitter, s, best)) return;
+      shape_fallback = true;
     }
     design = design_observer(best.model, s.design);
     if (!design.valid) return;
