@@ -545,9 +545,10 @@ class AdaptiveHeaveFilter {
     if (!c.valid) return;
     // While a warm-up runs, every request waits for it or abandons it: a retune then would be
     // lost at the take-over.
+    const bool retune_now = retunes_on_jump(omega_p, amplitude);
     bool warming = shadow_left_ > T(0);
-    if (retunes_on_jump(omega_p, amplitude) && warming) shadow_left_ = T(0), warming = false, pending_ = false;
-    const bool shadow = !retunes_on_jump(omega_p, amplitude) &&
+    if (retune_now && warming) shadow_left_ = T(0), warming = false, pending_ = false;  // the warm-up is left
+    const bool shadow = !retune_now &&
                         (warming || shadow_always() ||
                          (o_.redesign == Redesign::automatic && jumped(omega_p, amplitude, designed_omega_p_, designed_amplitude_)));
     // Not while settling: the design in use is then a start-up guess (the sea's defaults or a
