@@ -35,7 +35,7 @@ std::vector<Row> run_cpp(const std::vector<float>& input, runtime::FilterFamily 
   o.family = family;
   o.sea.update_stages_per_sample = 1;  // the C interface's defaults: the estimator's update spread,
   o.small_steps.enabled = false;       // and no small-step watch (its design's stack, heavekit_runtime.h)
-  using Filter = runtime::AdaptiveHeaveFilter<float, HEAVEKIT_C_FFT_SIZE>;
+  using Filter = runtime::AdaptiveHeaveFilter<float, HEAVEKIT_C_FFT_SIZE, HEAVEKIT_C_POWER_ON_MODELS>;
   static Filter filter(runtime::view_with_higher_order<tables::Table, tables::higher_order::Table>(), o);
   filter = Filter(runtime::view_with_higher_order<tables::Table, tables::higher_order::Table>(), o);
   runtime::DelayedOptions<float> d;

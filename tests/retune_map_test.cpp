@@ -7,6 +7,7 @@
 #include "../tables/heave_higher_order.hpp"
 #include "../tables/heave_tables.hpp"
 #include "heavekit/runtime/design_table.h"
+#include "heavekit/runtime/power_on_bank.h"
 #include "heavekit/runtime/retune_map.h"
 #include "sim/evaluation.h"
 #include "sim/events.h"
@@ -33,6 +34,18 @@ sim::Scenario swell(std::uint64_t seed, double bias_m_s2, double tp_s = 20.0) {
   s.duration_s = 1200.0;
   s.seed = seed;
   return s;
+}
+
+// The families these power-on tests compare, at the issue's σn².
+[[maybe_unused]] sim::RunOptions power_on_families(bool with_pole_zero = true) {
+  sim::RunOptions o;
+  if (with_pole_zero)
+    o.families = {Family::pole_zero};
+  else
+    o.families = {};
+  o.higher_order = true;
+  o.sigma2_m2_s3 = 1e-6;
+  return o;
 }
 
 double rms_between(const std::vector<double>& a, const std::vector<double>& b, std::size_t from, std::size_t to) {
@@ -125,6 +138,35 @@ TEST_CASE("a re-design on a 20-s swell: states mapped for the sea run on as the 
   }
 }
 
+// The bank's choice (power_on_bank.h): the model nearest the estimate in ratio, one above it
+// counted three times as far; spread 0 keeps the default sea's model alone.
+TEST_CASE("power-on bank: the first estimate chooses the nearest model, one above it counted as three times as far") {
+  runtime::PowerOnOptions o;
+  o.sample_rate_hz = 100.0, o.sigma2 = 1e-6, o.omega_p_rad_s = 0.63;
+  static runtime::PowerOnBank<3> bank;  // 31 kB: not on the stack
+  bank.configure(o, 1.8);
+  bank.start();
+  REQUIRE(bank.running());
+  CHECK(bank.active_model() == 1);
+  CHECK(bank.active_omega_p_rad_s() == Approx(0.63));
+  CHECK_FALSE(bank.select(0.89));  // nearer 1.134 in ratio (0.245 against 0.343), but above it
+  CHECK(bank.active_model() == 1);
+  CHECK(bank.select(1.2));
+  CHECK(bank.active_omega_p_rad_s() == Approx(0.63 * 1.8));
+  CHECK(bank.select(0.52));  // a 12-s sea: the Tp-18 s model (0.357 below, against 0.184 · 3 above)
+  CHECK(bank.active_omega_p_rad_s() == Approx(0.63 / 1.8));
+  for (int i = 0; i < 1000; ++i) {  // through the fade, on a 0.35-rad/s wave of 1 m
+    const double t = i / 100.0;
+    const runtime::PowerOnEstimate::Estimate e = bank.step(-0.35 * 0.35 * std::cos(0.35 * t), true);
+    REQUIRE(std::isfinite(e.heave_m));
+    REQUIRE(e.heave_var_m2 >= 0.0);
+  }
+  bank.configure(o, 0.0);
+  bank.start();
+  CHECK_FALSE(bank.select(0.3));
+  CHECK(bank.active_model() == 1);
+}
+
 #ifndef HEAVEKIT_SANITIZED
 // The issue's power-on on that swell, with an unknown turn-on bias of 0.03 m/s² (seed 3):
 // pole-zero's time to spec was 318 s (the excursion above, after its 128-s re-design), the
@@ -133,10 +175,7 @@ TEST_CASE("a re-design on a 20-s swell: states mapped for the sea run on as the 
 TEST_CASE("power-on on a 20-s swell: pole-zero and the higher order in spec within 3 minutes, where the sine's map took 5") {
   const sim::Scenario s = swell(3, 0.03);
   const sim::Trial trial = sim::run_trial(s);
-  sim::RunOptions o;
-  o.families = {Family::pole_zero};
-  o.higher_order = true;
-  o.sigma2_m2_s3 = 1e-6;
+  sim::RunOptions o = power_on_families();
   const auto mapped = sim::run_filters(design_tables(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
   o.sea_retune_map = false;
   const auto sine = sim::run_filters(design_tables(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
@@ -162,10 +201,7 @@ TEST_CASE("power-on on a 20-s swell: pole-zero and the higher order in spec with
 TEST_CASE("power-on on an 11 s sea: the higher order retunes at the start's jump, in spec within 3 minutes where its warm-up took 5") {
   const sim::Scenario s = swell(3, 0.03, 11.0);
   const sim::Trial trial = sim::run_trial(s);
-  sim::RunOptions o;
-  o.families = {};
-  o.higher_order = true;
-  o.sigma2_m2_s3 = 1e-6;
+  sim::RunOptions o = power_on_families(false);
   const auto retuned = sim::run_filters(design_tables(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
   o.jump_retune = false;
   const auto warmed = sim::run_filters(design_tables(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
@@ -180,5 +216,40 @@ TEST_CASE("power-on on an 11 s sea: the higher order retunes at the start's jump
   const sim::Window window = sim::fixed_window(events, s.duration_s);
   CHECK(sim::rms_over(retuned[0].heave_m, trial.truth.heave_m, s.sample_rate_hz, window, false) <=
         1.03 * sim::rms_over(warmed[0].heave_m, trial.truth.heave_m, s.sample_rate_hz, window, false));
+}
+// The power-on estimate on a 16-s swell: the default sea's model (Tp 10 s) is disowned by its
+// innovations within 30 s and the output was the family's alone, on designs retuned from the
+// default; the Tp-18 s model, chosen at the first estimate (64 s) and run since power-on,
+// takes it from there. Over 60–300 s of seeds 5–8 here: pole-zero 0.169 → 0.084 m, the
+// higher order 0.085 → 0.066 m (measured; `simulate`'s records, docs/transients.md, read the
+// same within 4 mm).
+TEST_CASE("power-on on a 16-s swell: the bank's model nearest the first estimate cuts the error of the first minutes") {
+  double now[2] = {}, before[2] = {}, settled[2] = {}, settled_before[2] = {};
+  for (std::uint64_t seed = 5; seed <= 8; ++seed) {
+    sim::Scenario s = swell(seed, 0.03, 16.0);
+    s.duration_s = 600.0;
+    const sim::Trial trial = sim::run_trial(s);
+    sim::RunOptions o = power_on_families();
+    const auto bank = sim::run_filters(design_tables(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+    o.power_on_bank = false;
+    const auto single = sim::run_filters(design_tables(), trial.accelerometer_m_s2, s.sample_rate_hz, o);
+    REQUIRE(bank.size() == 2);
+    const sim::Window start{60.0, 300.0}, late{450.0, 600.0};
+    for (std::size_t i = 0; i < 2; ++i) {
+      const auto ms = [&](const std::vector<double>& h, const sim::Window& w) {
+        const double r = sim::rms_over(h, trial.truth.heave_m, s.sample_rate_hz, w, false);
+        return r * r / 4.0;
+      };
+      now[i] += ms(bank[i].heave_m, start), before[i] += ms(single[i].heave_m, start);
+      settled[i] += ms(bank[i].heave_m, late), settled_before[i] += ms(single[i].heave_m, late);
+    }
+  }
+  const double bound[2] = {0.7, 0.9};  // pole-zero, the higher order
+  for (std::size_t i = 0; i < 2; ++i) {
+    INFO((i ? "higher order" : "pole-zero") << ": 60-300 s " << std::sqrt(now[i]) << " m (one model: " << std::sqrt(before[i])
+                                            << " m); 450-600 s " << std::sqrt(settled[i]) << " m (" << std::sqrt(settled_before[i]) << " m)");
+    CHECK(std::sqrt(now[i]) <= bound[i] * std::sqrt(before[i]));
+    CHECK(std::sqrt(settled[i]) <= 1.02 * std::sqrt(settled_before[i]));
+  }
 }
 #endif

@@ -72,6 +72,8 @@ void EvaluationCli::add_to(CLI::App& app, const std::string& series_flag) {
                "map a re-design's states for a sine at the peak frequency, not for the estimated sea (for comparison)");
   app.add_flag("--no-jump-retune", no_jump_retune,
                "the higher order warms a design up after a jump in the sea as well, instead of retuning to it (for comparison)");
+  app.add_flag("--single-power-on-model", single_power_on_model,
+               "the power-on estimate on the default sea's model alone, not on three and the nearest to the first estimate (for comparison)");
   app.add_option("--design-latency", design_latency_s,
                  "S: the observer's re-designs in the background, each taking over S seconds after it is asked for, "
                  "as on a controller whose worker takes that long (0-600 s; default: within the sample)")
@@ -127,6 +129,7 @@ sim::RunOptions EvaluationCli::run_options() const {
   o.small_step_watch = !no_small_step_watch;
   o.sea_retune_map = !sine_retune;
   o.jump_retune = !no_jump_retune;
+  o.power_on_bank = !single_power_on_model;
   o.design_latency_s = design_latency_s;
   if (!delays.empty())
     for (const std::string& item : split_comma_list(delays, "--delay")) {
@@ -392,6 +395,7 @@ nlohmann::json evaluate(const EvaluationCli& cli, sim::RunOptions options, const
                    {"small_step_watch", options.small_step_watch},
                    {"sea_retune_map", options.sea_retune_map},
                    {"jump_retune", options.jump_retune},
+                   {"power_on_bank", options.power_on_bank},
                    {"design_latency_s", options.design_latency_s >= 0.0 ? nlohmann::json(options.design_latency_s) : nlohmann::json()},
                    {"sample_rate_hz", rate},
                    {"samples", accelerometer.size()},

@@ -27,6 +27,7 @@ struct EvaluationCli {
   bool no_small_step_watch = false;  // --no-small-step-watch: the acceleration-alone bias-step detector only
   bool sine_retune = false;          // --sine-retune: re-designs map the states for a sine at ωp (DiscreteHeaveFilter::retune)
   bool no_jump_retune = false;       // --no-jump-retune: the higher order warms every jumped design up
+  bool single_power_on_model = false;  // --single-power-on-model: the power-on estimate on the default sea alone
   std::string delays;       // --delay: comma-separated seconds, empty: none
   bool offline = false;     // --offline: score and write the offline smoother too
   std::string series_path;  // time series CSV, empty: none

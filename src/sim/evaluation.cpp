@@ -137,6 +137,7 @@ FilterRun run_one(const runtime::DesignTableView& table, const std::vector<doubl
   ao.small_steps.enabled = o.transient_correction && o.small_step_watch;
   ao.sea_retune_map = o.sea_retune_map;
   if (!o.jump_retune) ao.jump_retune_agreement = 0.0;
+  ao.power_on_bank = o.power_on_bank;
   ao.small_steps.bias_walk_m2_s5 = std::max(o.bias_walk_m2_s5, ao.small_steps.bias_walk_m2_s5);  // the sensor's walk, as the observer's
   if (!o.follow_sea_changes) ao.sea.recent_fraction = 0.0;
   auto filter = std::make_unique<runtime::AdaptiveHeaveFilter<double, N>>(table, ao);

@@ -27,12 +27,12 @@ using namespace heavekit::runtime;
 using Real = heavekit_real;
 constexpr std::size_t fft_size = HEAVEKIT_C_FFT_SIZE;
 constexpr std::size_t delay_samples = HEAVEKIT_C_DELAY_SAMPLES;
-using Filter = AdaptiveHeaveFilter<Real, fft_size>;
+using Filter = AdaptiveHeaveFilter<Real, fft_size, HEAVEKIT_C_POWER_ON_MODELS>;
 struct NoDelayedOutput {  // HEAVEKIT_C_DELAY_SAMPLES 0: the delayed output is not built in
   explicit NoDelayedOutput(const DelayedOptions<Real>&) noexcept {}
   void reset() noexcept {}
-  template <std::size_t M>
-  DelayedOutput<Real> step(const AdaptiveHeaveFilter<Real, M>&, const AdaptiveOutput<Real>&) noexcept {
+  template <class AnyFilter>
+  DelayedOutput<Real> step(const AnyFilter&, const AdaptiveOutput<Real>&) noexcept {
     return {Real(0), 0u};
   }
 };

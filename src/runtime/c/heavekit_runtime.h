@@ -19,6 +19,9 @@
  *   HEAVEKIT_C_FFT_SIZE        the sea-state estimator's FFT length N (default 2048)
  *   HEAVEKIT_C_DELAY_SAMPLES   the delayed output's longest lag in estimator samples (default
  *                              256: 64 s at 100 Hz; 0 leaves the delayed output out)
+ *   HEAVEKIT_C_POWER_ON_MODELS the power-on estimate's sea models, 1 or 3 (default 1: each is
+ *                              10.3 kB and 0.33 M instructions a sample on an M4F while it
+ *                              runs; 3 on a host or an M7 for long swells: power_on_bank.h)
  * heavekit_init checks that they match and returns HEAVEKIT_ERROR_BUILD_MISMATCH if not.
  *
  * Units are SI: accelerations in m/s^2 (earth frame, gravity included), heave in m, noise
@@ -45,11 +48,14 @@ typedef float heavekit_real;
 #ifndef HEAVEKIT_C_DELAY_SAMPLES
 #define HEAVEKIT_C_DELAY_SAMPLES 256
 #endif
+#ifndef HEAVEKIT_C_POWER_ON_MODELS
+#define HEAVEKIT_C_POWER_ON_MODELS 1
+#endif
 
 /* An upper bound of the C++ objects' size in bytes, R the bytes of a real (static_assert-ed
  * by the implementation; a test holds it within 15 % of the size on the host): the filter
  * and its estimator, 6.5 N reals and some state; its power-on estimate, 10.3 kB in double
- * whatever R; its small-step watch, 1.9 kB in double and 240 reals; the delayed output's
+ * whatever R, per model; its small-step watch, 1.9 kB in double and 240 reals; the delayed output's
  * ring, kernels and design buffers, about 4000 reals, 6 kB of indices and (R + 1) bytes per
  * lag sample. */
 #define HEAVEKIT_FILTER_BYTES                                                                  \
@@ -57,7 +63,7 @@ typedef float heavekit_real;
    (HEAVEKIT_C_DELAY_SAMPLES                                                                  \
         ? (HEAVEKIT_C_REAL_BYTES + 1) * HEAVEKIT_C_DELAY_SAMPLES + 4000 * HEAVEKIT_C_REAL_BYTES + 6400 \
         : 0) +                                                                                 \
-   10304 + 1920 + 240 * HEAVEKIT_C_REAL_BYTES + 512)
+   10304 * HEAVEKIT_C_POWER_ON_MODELS + 1920 + 240 * HEAVEKIT_C_REAL_BYTES + 512)
 
 typedef struct heavekit_filter {
   union {

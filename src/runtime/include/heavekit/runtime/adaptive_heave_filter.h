@@ -21,7 +21,7 @@
 #include "heavekit/runtime/bias_step_detector.h"
 #include "heavekit/runtime/design_table.h"
 #include "heavekit/runtime/discrete_filter.h"
-#include "heavekit/runtime/power_on_estimate.h"
+#include "heavekit/runtime/power_on_bank.h"
 #include "heavekit/runtime/retune_map.h"
 #include "heavekit/runtime/sample_screen.h"
 #include "heavekit/runtime/sea_state_estimator.h"
@@ -142,6 +142,11 @@ struct AdaptiveOptions {
   T power_on_floor_fraction = T(0.03);
   T power_on_max_s = T(120);
   T power_on_hold_max_s = T(240);  // the estimate's fade waits, to this, while the family is not ready (blend_power_on)
+  // The estimate runs on the filter's PowerOnModels sea models (power_on_bank.h), the default
+  // sea's ωp times power_on_model_spread between neighbours (3: Tp 18, 10 and 5.6 s), and
+  // from the first sea estimate gives the one nearest it. false: the default sea's alone.
+  bool power_on_bank = true;
+  T power_on_model_spread = T(1.8);
 };
 
 template <class T>
@@ -151,7 +156,7 @@ struct AdaptiveOutput {
   unsigned status = heave_settling;
 };
 
-template <class T, std::size_t N = 2048>
+template <class T, std::size_t N = 2048, std::size_t PowerOnModels = 3>
 class AdaptiveHeaveFilter {
  public:
   AdaptiveHeaveFilter(const DesignTableView& table, const AdaptiveOptions<T>& options) noexcept
@@ -165,7 +170,7 @@ class AdaptiveHeaveFilter {
     p.omega_p_rad_s = double(o_.sea.default_omega_p_rad_s), p.amplitude_m = double(o_.sea.default_amplitude_m);
     p.bias_prior_m_s2 = double(o_.transients.bias_prior_m_s2);
     p.max_s = double(o_.power_on_max_s), p.hold_max_s = double(o_.power_on_hold_max_s);
-    power_on_.configure(p);  // the default sea's model sampled (18 kB of stack on a controller): once, here
+    power_on_.configure(p, o_.power_on_bank ? double(o_.power_on_model_spread) : 0.0);  // the default sea's model sampled (18 kB of stack on a controller): once, here
     reset();
   }
 
@@ -266,6 +271,7 @@ class AdaptiveHeaveFilter {
       T amplitude = estimator_.amplitude_m();
       if (estimator_.status() & sea_state_calm) amplitude = std::fmin(amplitude, o_.sea.calm_amplitude_m);
       if (moved(estimator_.omega_p_rad_s(), amplitude)) redesign(estimator_.omega_p_rad_s(), amplitude);
+      if (power_on_.running() && power_on_.select(double(estimator_.omega_p_rad_s()))) power_on_small_ = 0;
       estimator_settling_ = (estimator_.status() & sea_state_settling) != 0;
     }
     if (estimator_updated && !power_on_unfirm()) watch_.follow(double(estimator_.omega_p_rad_s()), double(estimator_.amplitude_m()), corrector_.bias_m_s2());
@@ -400,7 +406,12 @@ class AdaptiveHeaveFilter {
     const double family_sd = double(corrector_.active() ? corrector_.checked_correction_sd_m() : T(0));
     blended_sd_m_ = T(std::sqrt((1.0 - w) * (1.0 - w) * family_sd * family_sd + w * w * vk));
     power_on_small_ = w < 0.02 ? power_on_small_ + 1 : 0;
-    if (double(power_on_small_) > 5.0 * double(o_.sample_rate_hz)) power_on_.stop();
+    // With several models, a default sea's model its innovations disown does not stop the
+    // bank before the sea's first estimate has chosen one (power_on_bank.h: on a 20-s swell it
+    // stopped at 35 s, before any could be). One they trust, with a weight that small, says
+    // the family is as good: it stops as the single estimate did.
+    const bool chosen = PowerOnModels == 1 || estimator_.estimates() > 0 || e.trust > 0.5;
+    if (double(power_on_small_) > 5.0 * double(o_.sample_rate_hz) && chosen) power_on_.stop();
   }
 
   void start_power_on() noexcept {
@@ -664,7 +675,7 @@ class AdaptiveHeaveFilter {
   std::size_t rejected_ = 0, consecutive_ = 0, samples_since_start_ = 0;
   bool refused_ = false;
   TransientCorrector<T> corrector_;
-  PowerOnEstimate power_on_;
+  PowerOnBank<PowerOnModels> power_on_;
   std::size_t power_on_small_ = 0;
   T blended_sd_m_ = T(0);            // the output's 1σ while the power-on estimate runs
   double hand_over_ms_m2_ = 0.0;  // (family − power-on estimate)², over a wave period

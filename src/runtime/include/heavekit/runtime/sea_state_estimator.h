@@ -416,9 +416,12 @@ class SeaStateEstimator {
     const T best_energy = band_energy(T(best) * dw);
     T peak = refined_peak(best);
     if (length < N) peak = provisional_peak(peak);
-    // Hysteresis: stay with the tracked peak unless the new one is clearly more energetic.
+    // Hysteresis: stay with the tracked peak unless the new one is clearly more energetic,
+    // and only where the new spectrum still has a peak there. A 64-s window's peak is a
+    // shoulder of the 128-s window's on a 16-s swell: held, it kept ωp 22 % high until the
+    // 256-s window (one of the 40 power-on cells of docs/transients.md past 180 s to spec).
     if (tracked_ > T(0) && std::fabs(peak - tracked_) > T(0.2) * tracked_ &&
-        best_energy < o_.hysteresis * band_energy(tracked_))
+        best_energy < o_.hysteresis * band_energy(tracked_) && has_peak_near(tracked_))
       peak = refine_near(tracked_);
     tracked_ = peak;
 
@@ -535,11 +538,20 @@ class SeaStateEstimator {
     return peak;
   }
 
-  // The highest smoothed bin within ±3 bins of `center`, refined.
-  T refine_near(T center) const noexcept {
+  // The highest smoothed bin within ±3 bins of `center`.
+  std::size_t highest_near(T center) const noexcept {
     std::size_t k = std::size_t(std::lround(center / bin_width_rad_s()));
     for (std::size_t j = k > 3 ? k - 3 : 1; j <= k + 3 && j + 1 < N / 2; ++j)
       if (smoothed_psd(j) > smoothed_psd(k)) k = j;
+    return k;
+  }
+  // Whether that bin is a local maximum, not the edge of a slope towards another peak.
+  bool has_peak_near(T center) const noexcept {
+    const std::size_t k = highest_near(center);
+    return k >= 2 && k + 1 < N / 2 && smoothed_psd(k) >= smoothed_psd(k - 1) && smoothed_psd(k) >= smoothed_psd(k + 1);
+  }
+  T refine_near(T center) const noexcept {
+    const std::size_t k = highest_near(center);
     if (k < 2 || k + 1 >= N / 2) return center;
     return refined_peak(k);
   }
