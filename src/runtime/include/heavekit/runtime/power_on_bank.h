@@ -36,7 +36,7 @@ class PowerOnBank {
     for (std::size_t j = 0; j < models_used_; ++j) {
       const std::size_t k = models_used_ == 1 ? middle : j;
       PowerOnOptions m = o;
-      m.omega_p_rad_s = o.omega_p_rad_s * std::pow(spread > 1.0 ? spread : 1.0, double(k) - double(middle));
+      m.omega_p_rad_s = o.omega_p_rad_s * std::pow(spread, double(k) - double(middle));  // k = middle alone: ×1
       models_[k].configure(m);
       omega_p_[k] = m.omega_p_rad_s;
     }

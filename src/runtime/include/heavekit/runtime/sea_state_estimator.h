@@ -421,8 +421,10 @@ class SeaStateEstimator {
     // shoulder of the 128-s window's on a 16-s swell: held, it kept ωp 22 % high until the
     // 256-s window (one of the 40 power-on cells of docs/transients.md past 180 s to spec).
     if (tracked_ > T(0) && std::fabs(peak - tracked_) > T(0.2) * tracked_ &&
-        best_energy < o_.hysteresis * band_energy(tracked_) && has_peak_near(tracked_))
-      peak = refine_near(tracked_);
+        best_energy < o_.hysteresis * band_energy(tracked_)) {
+      const std::size_t near = highest_near(tracked_);
+      if (is_local_peak(near)) peak = refined_peak(near);
+    }
     tracked_ = peak;
 
     T amplitude;
@@ -545,15 +547,9 @@ class SeaStateEstimator {
       if (smoothed_psd(j) > smoothed_psd(k)) k = j;
     return k;
   }
-  // Whether that bin is a local maximum, not the edge of a slope towards another peak.
-  bool has_peak_near(T center) const noexcept {
-    const std::size_t k = highest_near(center);
+  // Whether bin k is a local maximum, not the edge of a slope towards another peak.
+  bool is_local_peak(std::size_t k) const noexcept {
     return k >= 2 && k + 1 < N / 2 && smoothed_psd(k) >= smoothed_psd(k - 1) && smoothed_psd(k) >= smoothed_psd(k + 1);
-  }
-  T refine_near(T center) const noexcept {
-    const std::size_t k = highest_near(center);
-    if (k < 2 || k + 1 >= N / 2) return center;
-    return refined_peak(k);
   }
 
   void hold_calm() noexcept {
