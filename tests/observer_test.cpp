@@ -9,6 +9,7 @@
 #include "../tables/heave_higher_order.hpp"
 #include "../tables/heave_tables.hpp"
 #include "heavekit/runtime/heave_observer.h"
+#include "heavekit/runtime/observer_switch.h"
 #include "limit/wiener.h"
 #include "observer_support.h"
 #include "sim/evaluation.h"
@@ -339,4 +340,47 @@ TEST_CASE("a calm sea that becomes a storm within 10 s: no false step, the model
   CHECK(f->sea_growths() >= 1);
   CHECK(worst < 12.0);
   CHECK(after < 0.45);  // the largest error over 2–10 min after the onset (measured 0.31–0.38 m; Ap 2.8 m)
+}
+
+// The switch's state map (observer_switch.h) is a Kalman update of the new model's prior by the
+// old filter's heave, rate and acceleration, read with their own error covariance E. Exact
+// values (E = 0) give the exact conditional; as E grows the mean shrinks to the prior's 0 and
+// the covariance rises to Σ, never past it (the earlier form, exact in the mean with E added
+// to the covariance, passed Σ as soon as E did: 10⁶ × Σ with E scaled so, measured).
+TEST_CASE("the observer's switch maps the state by a Kalman update: bounded by the new model's prior however uncertain the old estimate") {
+  runtime::ObserverDesignOptions o;
+  o.sigma2 = 1e-6;
+  const runtime::SeaModel shape = runtime::jonswap_shape(3.3);
+  const runtime::ObserverDesign from = runtime::design_observer(runtime::shape_at(shape, 0.63, 1.0), o);
+  const runtime::ObserverDesign to = runtime::design_observer(runtime::shape_at(shape, 0.35, 1.5), o);
+  REQUIRE((from.valid && to.valid));
+  constexpr std::size_t n = runtime::ObserverDesign::states, ns = runtime::ObserverDesign::sea_states;
+  runtime::Matrix<3, n> rows;
+  for (std::size_t i = 0; i < n; ++i) rows(0, i) = from.Cp(0, i), rows(1, i) = from.Cv(0, i), rows(2, i) = i < ns ? from.H(0, i) : 0.0;
+  double x_old[n] = {};
+  for (std::size_t i = 0; i < n; ++i) x_old[i] = 0.3 * std::sin(double(i) + 1.0);  // any state: heave, rate, acceleration of it
+  runtime::Matrix<3, ns> C;  // the new model's three rows, and their prior covariance
+  for (std::size_t j = 0; j < ns; ++j) C(0, j) = to.Cp(0, j), C(1, j) = to.Cv(0, j), C(2, j) = to.H(0, j);
+  const runtime::Matrix<3, 3> C_sigma_C = C * to.sea_covariance * runtime::transpose(C);
+  for (double scale : {0.0, 1e-2, 1.0, 1e6}) {
+    runtime::ObserverDesign::Square P = runtime::ObserverDesign::Square::zero();
+    for (std::size_t i = 0; i < ns; ++i)
+      for (std::size_t j = 0; j < ns; ++j) P(i, j) = scale * from.sea_covariance(i, j);
+    double x[n];
+    runtime::Matrix<ns, ns> conditional;
+    REQUIRE(runtime::map_observer_state(rows, x_old, P, to, x, conditional));
+    // What the map claims of the new heave, against the prior's.
+    double heave = 0.0;
+    for (std::size_t j = 0; j < ns; ++j) heave += to.Cp(0, j) * x[j];
+    const double heave_var = (C * conditional * runtime::transpose(C))(0, 0);
+    double old_heave = 0.0;
+    for (std::size_t i = 0; i < n; ++i) old_heave += rows(0, i) * x_old[i];
+    INFO("E = " << scale << " x the old model's stationary covariance: mapped heave " << heave << " m (old " << old_heave
+                << "), its 1σ " << std::sqrt(std::fmax(heave_var, 0.0)) << " m against the prior's " << std::sqrt(C_sigma_C(0, 0)));
+    CHECK(heave_var <= C_sigma_C(0, 0) * (1.0 + 1e-9));  // never past the prior
+    for (std::size_t i = 0; i < ns; ++i) CHECK(conditional(i, i) <= to.sea_covariance(i, i) * (1.0 + 1e-9) + 1e-300);
+    if (scale == 0.0) CHECK(heave == Approx(old_heave).epsilon(1e-6));  // exact values are kept
+    if (scale == 1e6) CHECK(std::fabs(heave) < 1e-4 * std::fabs(old_heave));  // and nothing is kept of one known no better than the prior
+    CHECK(x[n - 1] == x_old[n - 1]);  // the bias carries over
+  }
 }
