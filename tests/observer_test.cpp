@@ -384,3 +384,42 @@ TEST_CASE("the observer's switch maps the state by a Kalman update: bounded by t
     CHECK(x[n - 1] == x_old[n - 1]);  // the bias carries over
   }
 }
+
+// The power-on bank (HeaveObserver's PowerOnModels, ObserverOptions::power_on_model_spread):
+// on an 18-s swell with a noisy sensor (σn² 1e-5) the default model (Tp 10 s) misreads the
+// heave without its innovations telling, and the first fitted model, mapped from it at 64 s,
+// started metres off: over 60–180 s 1.03 m RMS, 3.46 m at most. Mapped from the bank's Tp-18 s
+// model, which has run since power-on: 0.19 m and 1.74 m (measured). An 8-s sea, where the
+// default model is the nearest, is not moved at all.
+TEST_CASE("the observer's first fit maps from the power-on bank's nearest model: no metre-scale switch on a long swell") {
+  auto run = [](double tp_s, double spread) {
+    sim::Scenario s = sim::scenario("paper-table1");
+    s.sea.systems[0] = {3.0, sea::omega_p_from_period(tp_s), 3.3};
+    s.vessel.enabled = false;
+    s.imu.sigma2_m2_s3 = 1e-5;
+    s.imu.bias_m_s2 = 0.02;
+    s.duration_s = 200.0;
+    s.seed = 1;
+    const sim::Trial t = sim::run_trial(s);
+    runtime::ObserverOptions<double> o;
+    o.sigma2 = s.imu.sigma2_m2_s3;
+    o.power_on_model_spread = spread;
+    auto f = std::make_unique<runtime::HeaveObserver<double>>(o);
+    double mean = 0.0;
+    for (double v : t.truth.heave_m) mean += v / double(t.truth.heave_m.size());
+    std::vector<double> e(t.accelerometer_m_s2.size());
+    for (std::size_t k = 0; k < e.size(); ++k) e[k] = f->step(t.accelerometer_m_s2[k]).heave_m - (t.truth.heave_m[k] - mean);
+    double sum = 0.0, peak = 0.0;
+    const std::size_t from = std::size_t(60 * s.sample_rate_hz), to = std::size_t(180 * s.sample_rate_hz);
+    for (std::size_t k = from; k < to; ++k) sum += e[k] * e[k], peak = std::max(peak, std::fabs(e[k]));
+    return std::pair<double, double>{std::sqrt(sum / double(to - from)), peak};
+  };
+  const auto bank = run(18.0, 1.8), single = run(18.0, 0.0);
+  WARN("18-s swell, 60-180 s: RMS / peak " << bank.first << " / " << bank.second << " m from the bank's model, "
+                                           << single.first << " / " << single.second << " m from the default's");
+  CHECK(bank.first < 0.5 * single.first);
+  CHECK(bank.second < 0.7 * single.second);
+  CHECK(bank.second < 2.0);
+  const auto bank8 = run(8.0, 1.8), single8 = run(8.0, 0.0);
+  CHECK(bank8.first == single8.first);  // the default model is the nearest: the same bits
+}

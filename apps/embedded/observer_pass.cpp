@@ -18,7 +18,9 @@
 namespace {
 using namespace heavekit::runtime;
 using Real = heavekit_real;
-using Observer = HeaveObserver<Real, HEAVEKIT_C_FFT_SIZE>;
+// One model at power-on, as the C interface keeps (HEAVEKIT_C_POWER_ON_MODELS): the bank would
+// take 20.6 kB more RAM and two time-varying Kalman steps a sample until the first fit.
+using Observer = HeaveObserver<Real, HEAVEKIT_C_FFT_SIZE, 2048, 1>;
 using Smoother = FixedLagSmoother<Real, 512>;  // D ≤ 5.1 s at 100 Hz
 // Built in place: a temporary of either would be most of a controller's stack.
 static_assert(std::is_trivially_destructible_v<Observer> && std::is_trivially_destructible_v<Smoother>,

@@ -73,7 +73,8 @@ void EvaluationCli::add_to(CLI::App& app, const std::string& series_flag) {
   app.add_flag("--no-jump-retune", no_jump_retune,
                "the higher order warms a design up after a jump in the sea as well, instead of retuning to it (for comparison)");
   app.add_flag("--single-power-on-model", single_power_on_model,
-               "the power-on estimate on the default sea's model alone, not on three and the nearest to the first estimate (for comparison)");
+               "the power-on estimate on the default sea's model alone, not on three and the nearest to the first estimate; "
+               "the observer's first fit mapped from its own default model (for comparison)");
   app.add_option("--design-latency", design_latency_s,
                  "S: the observer's re-designs in the background, each taking over S seconds after it is asked for, "
                  "as on a controller whose worker takes that long (0-600 s; default: within the sample)")

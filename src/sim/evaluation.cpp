@@ -161,6 +161,7 @@ FilterRun run_observer(const std::vector<double>& a, double rate, const RunOptio
   ao.adapt = o.adaptive;  // fixed: the default sea's model throughout, as the families keep theirs
   shorter_window_proportions(ao, N);
   ao.bias_steps.enabled = o.transient_correction;
+  if (!o.power_on_bank) ao.power_on_model_spread = 0.0;
   ao.background_design = o.design_latency_s >= 0.0;
   if (!o.follow_sea_changes) ao.sea.recent_fraction = 0.0;
   auto filter = std::make_unique<runtime::HeaveObserver<double, N>>(ao);

@@ -30,7 +30,7 @@ struct RunOptions {
   bool small_step_watch = true;         // with the corrections, the families' test for small bias steps (runtime/small_step_watch.h)
   bool sea_retune_map = true;           // re-designs map the states for the estimated sea (runtime/retune_map.h), not a sine at ωp
   bool jump_retune = true;              // the higher order retunes on a jump its output agrees with (AdaptiveOptions::jump_retune_agreement)
-  bool power_on_bank = true;            // the power-on estimate on three sea models, the nearest chosen at the first estimate (runtime/power_on_bank.h)
+  bool power_on_bank = true;            // the power-on estimate on three sea models, the nearest chosen at the first estimate (runtime/power_on_bank.h); the observer's first fit maps from it
   std::vector<double> delays_s;         // delayed outputs to run beside each filter (runtime/delayed_heave.h), 1–600 s
   // The observer's re-designs: < 0 within the sample (the default); ≥ 0 in the background
   // (ObserverOptions::background_design), each taking over this long after step() asked for

@@ -25,6 +25,7 @@
 // the background (background_design, observer_redesign.h). No heap, no exceptions; fixed storage.
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 #include "heavekit/runtime/adaptive_heave_filter.h"
 #include "heavekit/runtime/design_handoff.h"
@@ -32,6 +33,7 @@
 #include "heavekit/runtime/observer_design.h"
 #include "heavekit/runtime/observer_redesign.h"
 #include "heavekit/runtime/observer_switch.h"
+#include "heavekit/runtime/power_on_bank.h"
 #include "heavekit/runtime/sea_model_fit.h"
 #include "heavekit/runtime/spectrum_nodes.h"
 #include "heavekit/runtime/steady_kalman.h"
@@ -74,6 +76,10 @@ struct ObserverOptions {
   T bias_walk_floor_m2_s5 = T(1e-10);
   T bias_prior_m_s2 = T(0.05);      // 1σ of the unknown turn-on bias
   T default_omega_p_rad_s = T(0.63), default_amplitude_m = T(1);  // the model until a spectrum is measured
+  // The power-on bank (PowerOnModels > 1): the default model's estimate beside those of the same
+  // shape at the default ωp times spread^±1 (Tp 18 and 5.6 s), run from power-on; the switch to
+  // the first fitted model maps from the one nearest its ωp (power_on_bank.h's rule). 0 or 1: none.
+  T power_on_model_spread = T(1.8);
   T jonswap_gamma = T(3.3);         // the default model's shape, and the cold start of every fit
   std::size_t redesign_every = 4;   // estimates between re-designs once settled (4: 128 s), unless the sea jumps
   T jump_fraction = T(0.1);         // ωp by this, or Ap by twice this: re-design at once
@@ -102,7 +108,9 @@ struct ObserverOptions {
   SeaModelFitOptions fit;
 };
 
-template <class T, std::size_t N = 2048, std::size_t ReplaySamples = 2048>
+// PowerOnModels: the power-on bank's models (ObserverOptions::power_on_model_spread), 1 for
+// none (10.3 kB and a time-varying Kalman step a sample each, until the first fit).
+template <class T, std::size_t N = 2048, std::size_t ReplaySamples = 2048, std::size_t PowerOnModels = 3>
 class HeaveObserver {
   static constexpr std::size_t n = ObserverDesign::states, ns = ObserverDesign::sea_states, Nodes = observer_nodes;
   // Estimates re-designed at every spectrum (provisional ones, then the first full windows).
@@ -150,6 +158,7 @@ class HeaveObserver {
     grow_alpha_ = 1.0 / std::fmax(1.0, double(o_.grow_window_s) * double(o_.sample_rate_hz));
     grow_wait_samples_ = std::size_t(2.0 / grow_alpha_);
     designed_omega_p_ = double(o_.default_omega_p_rad_s), designed_amplitude_ = double(o_.default_amplitude_m);
+    start_bank();
   }
 
   AdaptiveOutput<T> step(T a_z) noexcept {
@@ -179,6 +188,8 @@ class HeaveObserver {
       consecutive_ = 0;
     }
     const T innovation = advance(good ? u : T(0), good, samples_);
+    if constexpr (PowerOnModels > 1)
+      if (bank_running_) bank_.step(double(u), good, true);
     if (good) watch_innovations(innovation);
     if (good) {
       const BiasStepDetection<T> d = detector_.add(u);
@@ -509,7 +520,8 @@ class HeaveObserver {
     if (j.outcome == DesignJob::adopt) {
       refused_ = false;
       set_fit_error(j.fit);
-      switch_to(j.model, j.design, &j.signature);
+      switch_to(j.model, j.design, &j.signature, first_fit_source(j.omega_p));
+      stop_bank();
       // A fall-back is no fit to keep unrefitted (the warm path keeps a model that fits as
       // well as when adopted): each later spectrum is fitted again.
       adopted_misfit_ = j.shape_fallback ? 0.0 : j.fit.misfit;
@@ -522,19 +534,29 @@ class HeaveObserver {
   }
 
   // Bumpless (observer_switch.h): the new design's state from the old filter's heave, rate
-  // and acceleration, into `x`; its sea covariance given them into `conditional`.
-  bool map_state(const ObserverDesign& d, T (&x)[n], Matrix<ns, ns>& conditional) const noexcept {
+  // and acceleration (or a power-on model's: `from`), into `x`; its sea covariance given them
+  // into `conditional`; the bias's variance into bias_var.
+  bool map_state(const ObserverDesign& d, T (&x)[n], Matrix<ns, ns>& conditional, double& bias_var,
+                 const PowerOnEstimate* from) const noexcept {
+    const ObserverDesign& old = from ? from->design() : design_;
     Matrix<3, n> old_rows;
-    for (std::size_t i = 0; i < n; ++i)
-      old_rows(0, i) = cp_d_[i], old_rows(1, i) = design_.Cv(0, i), old_rows(2, i) = i < ns ? h_d_[i] : 0.0;
-    return map_observer_state(old_rows, xt_, P_post(), d, x, conditional);
+    for (std::size_t i = 0; i < n; ++i) old_rows(0, i) = old.Cp(0, i), old_rows(1, i) = old.Cv(0, i), old_rows(2, i) = i < ns ? old.H(0, i) : 0.0;
+    if (!from) {
+      bias_var = P_post()(n - 1, n - 1);
+      return map_observer_state(old_rows, xt_, P_post(), d, x, conditional);
+    }
+    T old_x[n];
+    for (std::size_t i = 0; i < n; ++i) old_x[i] = T(from->state()[i]);
+    bias_var = from->covariance()(n - 1, n - 1);
+    return map_observer_state(old_rows, old_x, from->covariance(), d, x, conditional);
   }
 
-  void switch_to(const SeaModel& m, const ObserverDesign& d, const typename InnovationStepTest<T>::Signature* signature = nullptr) noexcept {
+  void switch_to(const SeaModel& m, const ObserverDesign& d, const typename InnovationStepTest<T>::Signature* signature = nullptr,
+                 const PowerOnEstimate* from = nullptr) noexcept {
     T x[n];
     Matrix<ns, ns> conditional;
-    const bool mapped = map_state(d, x, conditional);
-    const double bias_var = P_post()(n - 1, n - 1);
+    double bias_var = 0.0;
+    const bool mapped = map_state(d, x, conditional, bias_var, from);
     model_ = m;
     adopt(d, signature);
     for (std::size_t i = 0; i < n; ++i) xt_[i] = x[i];
@@ -544,6 +566,46 @@ class HeaveObserver {
     for (std::size_t i = 0; i < ns; ++i)
       for (std::size_t j = 0; j < ns; ++j) P_(i, j) = conditional(i, j);
     symmetrize(P_);
+  }
+
+  // The power-on bank. The default model's estimate is the observer's own until the first fit;
+  // its own 1σ holds only on the default sea. On a long swell it misreads the heave (acceleration
+  // weighs the swell by ω⁴, and a model at Tp 10 s takes an 18-s swell's for less heave) without
+  // its innovations telling (they are the sensor's noise), and mapped from it, the first fitted
+  // model started metres off: 3.5 m at 70 s on an 18-s swell at σn² 1e-5, where the other
+  // families peak at 1.8 m (measured). The bank's models have run since power-on; the first
+  // fit's ωp chooses among them, as the highpass families' bank does (power_on_bank.h).
+  void start_bank() noexcept {
+    if constexpr (PowerOnModels > 1) {
+      bank_running_ = false;
+      if (!o_.adapt || !(o_.power_on_model_spread > T(1))) return;
+      PowerOnOptions p;
+      p.sample_rate_hz = double(o_.sample_rate_hz), p.sigma2 = double(o_.sigma2);
+      p.omega_p_rad_s = double(o_.default_omega_p_rad_s), p.amplitude_m = double(o_.default_amplitude_m);
+      p.gamma = double(o_.jonswap_gamma);
+      p.bias_prior_m_s2 = double(o_.bias_prior_m_s2), p.bias_walk_m2_s5 = design_options_.bias_walk_m2_s5;
+      bank_.configure(p, double(o_.power_on_model_spread));
+      bank_.start();
+      bank_running_ = true;
+    }
+  }
+  void stop_bank() noexcept {
+    if constexpr (PowerOnModels > 1) {
+      if (bank_running_) bank_.stop();
+      bank_running_ = false;
+    }
+  }
+  // For the first fitted model, the bank's model nearest its ωp, unless that is the default's
+  // (the observer's own) or has stopped; null: the observer's own state.
+  const PowerOnEstimate* first_fit_source(double omega_p) const noexcept {
+    if constexpr (PowerOnModels > 1) {
+      if (!bank_running_ || measured_model_) return nullptr;
+      const std::size_t k = bank_.nearest_model(omega_p);
+      if (k >= PowerOnModels || k == PowerOnBank<PowerOnModels>::default_model || !bank_.model(k).running()) return nullptr;
+      return &bank_.model(k);
+    }
+    (void)omega_p;
+    return nullptr;
   }
 
   // A switch's time-varying gain does not count: the estimate is carried across (bumpless),
@@ -562,6 +624,7 @@ class HeaveObserver {
     std::size_t sample = 0;
   };
 
+  struct NoBank {};
   ObserverOptions<T> o_;
   SampleScreen<T> screen_;
   SeaStateEstimator<T, N> estimator_;
@@ -597,6 +660,8 @@ class HeaveObserver {
   bool measured_model_ = false, full_window_model_ = false, refused_ = false, misfit_ = false;
   double fit_error_ = HUGE_VAL, adopted_misfit_ = HUGE_VAL;
   double designed_omega_p_ = 0.63, designed_amplitude_ = 1.0;
+  std::conditional_t<(PowerOnModels > 1), PowerOnBank<PowerOnModels>, NoBank> bank_;
+  bool bank_running_ = false;
 };
 
 }  // namespace heavekit::runtime

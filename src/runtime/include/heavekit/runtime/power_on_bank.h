@@ -54,6 +54,19 @@ class PowerOnBank {
   bool running() const noexcept { return models_[active_].running(); }
   std::size_t active_model() const noexcept { return active_; }
   double active_omega_p_rad_s() const noexcept { return omega_p_[active_]; }
+  // By select()'s rule, the model nearest ωp (K for none: one model, or no ωp).
+  std::size_t nearest_model(double omega_p_rad_s) const noexcept {
+    if (models_used_ == 1 || !(omega_p_rad_s > 0.0)) return K;
+    std::size_t nearest = K;
+    double best = HUGE_VAL;
+    for (std::size_t k = 0; k < K; ++k) {
+      const double d = std::fabs(std::log(omega_p_rad_s / omega_p_[k])) * (omega_p_[k] > omega_p_rad_s ? above_weight : 1.0);
+      if (d < best) best = d, nearest = k;
+    }
+    return nearest;
+  }
+  const PowerOnEstimate& model(std::size_t k) const noexcept { return models_[k]; }
+  static constexpr std::size_t default_model = middle;
 
   // The sea's estimate: the output moves to the model nearest its ωp in ratio, a model above
   // it counted as three times as far. A model of a faster sea errs more on a slow one than
@@ -62,14 +75,8 @@ class PowerOnBank {
   // 60–300 s read 0.045 m, not 0.040; weighted, 12–13 s seas go to the Tp-18 s model and read
   // 0.052 and 0.064 m, not 0.074 and 0.12 (seeds 1–4, measured). True when it changes.
   bool select(double omega_p_rad_s) noexcept {
-    if (models_used_ == 1 || !(omega_p_rad_s > 0.0)) return false;
-    std::size_t nearest = active_;
-    double best = HUGE_VAL;
-    for (std::size_t k = 0; k < K; ++k) {
-      const double d = std::fabs(std::log(omega_p_rad_s / omega_p_[k])) * (omega_p_[k] > omega_p_rad_s ? above_weight : 1.0);
-      if (d < best) best = d, nearest = k;
-    }
-    if (nearest == active_ || !models_[nearest].running()) return false;
+    const std::size_t nearest = nearest_model(omega_p_rad_s);
+    if (nearest == K || nearest == active_ || !models_[nearest].running()) return false;
     previous_ = active_, active_ = nearest;
     fade_left_ = fade_samples_;
     return true;

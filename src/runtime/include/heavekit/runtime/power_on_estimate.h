@@ -86,6 +86,11 @@ class PowerOnEstimate {
   }
   void stop() noexcept { running_ = false; }
   bool running() const noexcept { return running_; }
+  // Its model, state and posterior covariance: what a switch to a fitted model maps from
+  // (HeaveObserver's power-on bank).
+  const ObserverDesign& design() const noexcept { return design_; }
+  const double (&state() const noexcept)[n] { return x_; }
+  const ObserverDesign::Square& covariance() const noexcept { return P_; }
 
   // One sample of a_z − g (the bias in it); good: not rejected by the screen; hold: the fade
   // waits (PowerOnOptions::hold_max_s).
