@@ -174,6 +174,28 @@ void BM_SeaRetuneMap(benchmark::State& state) {
 }
 BENCHMARK_TEMPLATE(BM_SeaRetuneMap, double)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_SeaRetuneMap, float)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The map's predicted transient (retune_map.h), as each re-design asks it of the higher order:
+// the first minute's block on those designs (0), and ten blocks on the 22-s swell's fragile
+// re-design at σn² 1e-4 (1: its longest case, a 600-s warm-up's worth).
+template <class T>
+void BM_RetuneTransient(benchmark::State& state) {
+  using namespace heavekit::runtime;
+  static const DesignTableView view = view_with_higher_order<heavekit::tables::Table, heavekit::tables::higher_order::Table>();
+  const bool fragile = state.range(0) != 0;
+  const T s2 = fragile ? T(1e-4) : T(1e-6), wp1 = fragile ? T(0.364) : T(0.331), ap1 = fragile ? T(0.64) : T(0.31);
+  const T wp2 = fragile ? T(0.362) : T(0.310), ap2 = fragile ? T(1.0) : T(0.65);
+  const FilterDesign<T> from = lookup_design(view, FilterFamily::higher_order, wp1, ap1, s2).design;
+  const FilterDesign<T> to = lookup_design(view, FilterFamily::higher_order, wp2, ap2, s2).design;
+  const RetuneMap map = sea_retune_map(from, to, wp2, ap2, T(0.05));
+  double rms[10];
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(retune_transient_rms(map, to, wp2, T(60), fragile ? 0.0 : 1e9, rms));
+    benchmark::DoNotOptimize(rms[0]);
+  }
+}
+BENCHMARK_TEMPLATE(BM_RetuneTransient, double)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_RetuneTransient, float)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 }  // namespace
 
 namespace {

@@ -6,6 +6,7 @@
 
 #include "../tables/heave_higher_order.hpp"
 #include "../tables/heave_tables.hpp"
+#include "heavekit/runtime/adaptive_heave_filter.h"
 #include "heavekit/runtime/design_table.h"
 #include "heavekit/runtime/power_on_bank.h"
 #include "heavekit/runtime/retune_map.h"
@@ -253,3 +254,96 @@ TEST_CASE("power-on on a 16-s swell: the bank's model nearest the first estimate
   }
 }
 #endif
+
+// The map's predicted transient (retune_transient_rms) against the transient it leaves: the new
+// design's output after the map, less its own run from power-on, on the same samples. The
+// higher order's start-up re-design on a 22-s swell at σn² 1e-4 (seed 1: its estimates moved Ap
+// 0.64 → 1.00 m at 128 s) goes into a design with three critically damped pairs at 0.032 rad/s
+// and a notch beside them; mapped at 128 s it left 2.6 m RMS over 300 s and 9.4 m at most, and
+// over five maps at 300-700 s 0.56 m. The prediction says so from the covariances alone (2.1 m
+// over the first minute, 1.0 m over 300 s), and says little of pole-zero's there or of either
+// family's re-design on the 20-s swell above (0.016-0.046 m over 300 s; left 0.013-0.046 m).
+TEST_CASE("a re-design's predicted transient: metres where the map leaves metres, centimetres where it leaves centimetres") {
+  struct Case {
+    double tp_s, sigma2;
+    std::uint64_t seed;
+    double wp1, ap1, wp2, ap2;
+  };
+  for (const Case& k : {Case{22.0, 1e-4, 1, 0.364, 0.64, 0.362, 1.0}, Case{20.0, 1e-6, 3, 0.331, 0.31, 0.310, 0.65}}) {
+    sim::Scenario s = swell(k.seed, 0.0, k.tp_s);
+    s.sea.systems[0].hs_m = k.tp_s == 22.0 ? 3.0 : 4.0;
+    s.imu.sigma2_m2_s3 = k.sigma2;
+    s.imu.quantization_m_s2 = 0.0;
+    s.duration_s = 1000.0;
+    const sim::Trial trial = sim::run_trial(s);
+    const double ts = 1.0 / s.sample_rate_hz;
+    const std::size_t window = std::size_t(300.0 * s.sample_rate_hz);
+    for (auto family : {runtime::FilterFamily::pole_zero, runtime::FilterFamily::higher_order}) {
+      const auto d1 = runtime::lookup_design(design_tables(), family, k.wp1, k.ap1, k.sigma2).design;
+      const auto d2 = runtime::lookup_design(design_tables(), family, k.wp2, k.ap2, k.sigma2).design;
+      const auto c1 = runtime::make_coefficients(d1, ts, k.wp1), c2 = runtime::make_coefficients(d2, ts, k.wp2);
+      REQUIRE((c1.valid && c2.valid));
+      const runtime::RetuneMap map = runtime::sea_retune_map(d1, d2, k.wp2, k.ap2, 0.05);
+      double predicted[5];
+      REQUIRE(runtime::retune_transient_rms(map, d2, k.wp2, 60.0, 0.0, predicted));
+      // The prediction is an expectation: the transient of one map depends on the state it met.
+      // Over five maps 100 s apart (the start's own transients gone by the first), its RMS.
+      double sum = 0.0;
+      std::size_t count = 0;
+      for (double at_s = 300.0; at_s <= 700.0; at_s += 100.0) {
+        const std::size_t at = std::size_t(at_s * s.sample_rate_hz);
+        runtime::DiscreteHeaveFilter<double> own, mapped;
+        for (std::size_t i = 0; i < at + window; ++i) {
+          const double u = trial.accelerometer_m_s2[i] - s.imu.gravity_m_s2;
+          if (i == at) runtime::apply_retune_map(map, mapped, c2);
+          const double a = own.step(c2, u).heave_m, b = mapped.step(i < at ? c1 : c2, u).heave_m;
+          if (i >= at) sum += (a - b) * (a - b), ++count;
+        }
+      }
+      const double actual = std::sqrt(sum / double(count));
+      const double predicted_300 = std::sqrt((predicted[0] * predicted[0] + predicted[1] * predicted[1] + predicted[2] * predicted[2] +
+                                              predicted[3] * predicted[3] + predicted[4] * predicted[4]) / 5.0);
+      const bool fragile = family == runtime::FilterFamily::higher_order && k.tp_s == 22.0;
+      INFO((family == runtime::FilterFamily::pole_zero ? "pole-zero" : "higher order") << ", Tp " << k.tp_s << " s, σn² " << k.sigma2
+           << ": predicted " << predicted[0] << " m over the first minute, " << predicted_300 << " m over 300 s; left " << actual << " m");
+      if (fragile) {
+        CHECK(actual > 0.3);
+        CHECK(predicted[0] > 0.5);
+        CHECK(predicted_300 > actual / 3.0);
+        CHECK(predicted_300 < actual * 3.0);
+      } else {
+        CHECK(actual < 0.1);
+        CHECK(predicted[0] < 0.15);
+      }
+    }
+  }
+}
+
+// End to end, on that swell: the higher order warms the design up for as long as the prediction
+// says (AdaptiveOptions::retune_transient_fraction) instead of retuning into its transient.
+// Peak over the first 600 s: 5.9 m retuned, 1.5 m warmed up (measured); pole-zero 1.1 m.
+TEST_CASE("the higher order warms up a re-design whose transient would be metres: no 6-m excursion on a 22-s swell at σn² 1e-4") {
+  sim::Scenario s = swell(1, 0.0, 22.0);
+  s.sea.systems[0].hs_m = 3.0;
+  s.imu.sigma2_m2_s3 = 1e-4;
+  s.imu.quantization_m_s2 = 0.0;
+  s.duration_s = 600.0;
+  const sim::Trial trial = sim::run_trial(s);
+  auto peak = [&](double fraction) {
+    runtime::AdaptiveOptions<double> o;
+    o.family = runtime::FilterFamily::higher_order;
+    o.sigma2 = s.imu.sigma2_m2_s3;
+    o.retune_transient_fraction = fraction;
+    static runtime::AdaptiveHeaveFilter<double> filter(design_tables(), o);  // tens of kB: not on the stack
+    filter = runtime::AdaptiveHeaveFilter<double>(design_tables(), o);
+    double mean = 0.0, worst = 0.0;
+    for (double v : trial.truth.heave_m) mean += v / double(trial.truth.heave_m.size());
+    for (std::size_t k = 0; k < trial.accelerometer_m_s2.size(); ++k)
+      worst = std::max(worst, std::fabs(filter.step(trial.accelerometer_m_s2[k]).heave_m - (trial.truth.heave_m[k] - mean)));
+    return worst;
+  };
+  const double warmed = peak(0.25), retuned = peak(0.0);
+  WARN("22-s swell at σn² 1e-4, the higher order's largest error over 600 s: " << warmed << " m warmed up, " << retuned << " m retuned");
+  CHECK(warmed < 2.0);
+  CHECK(retuned > 4.0);
+}

@@ -108,6 +108,11 @@ struct AdaptiveOptions {
   // growing to Hs 8 m in a minute first read Ap 0.22 m under 2 m of heave, and that retune
   // peaked at 4.7 m (measured); it warms up as before.
   T jump_retune_agreement = T(2);
+  // A re-design whose map would start a transient (retune_map.h, retune_transient_rms) over
+  // retune_transient_fraction × the sea's RMS (Ap/√2) in its first minute warms up in the
+  // shadow instead of retuning at once, as long as that prediction says (to warm_up_max_s):
+  // until its RMS over a minute is below that. 0: never.
+  T retune_transient_fraction = T(0.25);
   // heave_settling holds through a start-up warm-up only while its take-over would move the
   // output by more than this share of the spec max(5 cm, 5 % Ap): the RMS over a wave period
   // of the shadow's heave less the output's. A take-over that moves it by less leaves the
@@ -544,6 +549,20 @@ class AdaptiveHeaveFilter {
     return heave_ms_m2_ * k2 > sea_ms && heave_ms_m2_ < sea_ms * k2;
   }
 
+  // The warm-up a re-design's map needs: 0 when its predicted transient over the first minute
+  // is within retune_transient_fraction × Ap/√2, else the minutes until it is (to warm_up_max_s).
+  T transient_warm_up_s(const RetuneMap& map, const FilterDesign<T>& to, T omega_p, T amplitude) const noexcept {
+    if (!(o_.retune_transient_fraction > T(0)) || !map.valid || !shadow_always() || samples_since_start_ == 0 || !filter_.started())
+      return T(0);
+    constexpr int blocks = 10;
+    const T block_s = T(60), limit = o_.retune_transient_fraction * amplitude / std::sqrt(T(2));
+    double rms[blocks];
+    if (!retune_transient_rms(map, to, omega_p, block_s, double(limit), rms)) return T(0);
+    int b = 0;
+    while (b < blocks && rms[b] > double(limit)) ++b;
+    return T(b) * block_s;
+  }
+
   bool moved(T omega_p, T amplitude) const noexcept {
     return std::fabs(omega_p - designed_omega_p_) > o_.redesign_tolerance * designed_omega_p_ ||
            std::fabs(amplitude - designed_amplitude_) > o_.redesign_tolerance * designed_amplitude_;
@@ -554,14 +573,19 @@ class AdaptiveHeaveFilter {
     const FilterCoefficients<T> c = make_coefficients(looked_up.design, T(1) / o_.sample_rate_hz, omega_p);
     refused_ = !c.valid || (looked_up.status & (spectral_unavailable | higher_order_unavailable | family_unavailable));
     if (!c.valid) return;
+    // The state map, and the warm-up its transient needs (0: none; retune_transient_fraction).
+    const bool sea_map = o_.bumpless && o_.sea_retune_map;
+    const RetuneMap map = sea_map ? sea_retune_map(design_, looked_up.design, omega_p, amplitude, o_.transients.bias_prior_m_s2)
+                                  : RetuneMap{};
+    const T fragile_s = sea_map ? transient_warm_up_s(map, looked_up.design, omega_p, amplitude) : T(0);
     // While a warm-up runs, every request waits for it or abandons it: a retune then would be
     // lost at the take-over.
-    const bool retune_now = retunes_on_jump(omega_p, amplitude);
+    const bool retune_now = fragile_s <= T(0) && retunes_on_jump(omega_p, amplitude);
     bool warming = shadow_left_ > T(0);
     if (retune_now && warming) shadow_left_ = T(0), warming = false, pending_ = false;  // the warm-up is left
-    const bool shadow = !retune_now &&
+    const bool shadow = fragile_s > T(0) || (!retune_now &&
                         (warming || shadow_always() ||
-                         (o_.redesign == Redesign::automatic && jumped(omega_p, amplitude, designed_omega_p_, designed_amplitude_)));
+                         (o_.redesign == Redesign::automatic && jumped(omega_p, amplitude, designed_omega_p_, designed_amplitude_))));
     // Not while settling: the design in use is then a start-up guess (the sea's defaults or a
     // first estimate), and waiting minutes on it costs more than a transient that settling covers.
     // With the power-on correction the start-up estimate is good within minutes: the sea
@@ -569,7 +593,7 @@ class AdaptiveHeaveFilter {
     const bool corrected_start = o_.transients.enabled && !bias_step_correcting() && corrector_.elapsed_s() > T(30);
     const bool settled = samples_since_start_ > 0 && T(samples_since_start_) >= settling_samples_ &&
                          (!estimator_settling_ || corrected_start);
-    if (shadow && (settled || warming)) {
+    if (shadow && (settled || warming || fragile_s > T(0))) {
       // One warm-up at a time, and none while a bias step's correction runs (it corrects the
       // filter in use; a power-on fit ends at a take-over instead): the latest request follows.
       // A sea that has jumped since the warm-up began (ωp by jump_fraction, Ap by twice
@@ -587,8 +611,8 @@ class AdaptiveHeaveFilter {
         return;
       }
       shadow_ = filter_;
-      if (o_.bumpless && o_.sea_retune_map)
-        apply_retune_map(sea_retune_map(design_, looked_up.design, omega_p, amplitude, o_.transients.bias_prior_m_s2), shadow_, c);
+      if (sea_map)
+        apply_retune_map(map, shadow_, c);
       else if (o_.bumpless)
         shadow_.retune(design_, looked_up.design, c, omega_p);
       shadow_design_ = looked_up.design;
@@ -598,13 +622,12 @@ class AdaptiveHeaveFilter {
       // After a jump the design in use costs more than a new one's transient: a short warm-up.
       const T constants = jumped(omega_p, amplitude, designed_omega_p_, designed_amplitude_) ? o_.jump_warm_up_time_constants
                                                                                               : o_.warm_up_time_constants;
-      const T warm_up_s = std::fmin(constants * slowest_time_constant_s(looked_up.design), o_.warm_up_max_s);
+      const T warm_up_s = std::fmin(std::fmax(constants * slowest_time_constant_s(looked_up.design), fragile_s), o_.warm_up_max_s);
       shadow_left_ = warm_up_s * o_.sample_rate_hz + fade_samples_;
       shadow_evidence_left_ = shadow_left_ - std::fmin(slowest_time_constant_s(looked_up.design), warm_up_s) * o_.sample_rate_hz;
       return;
     }
-    if (o_.bumpless && o_.sea_retune_map) {
-      const RetuneMap map = sea_retune_map(design_, looked_up.design, omega_p, amplitude, o_.transients.bias_prior_m_s2);
+    if (sea_map) {
       apply_retune_map(map, filter_, c);
       corrector_.retune(map, c);
     } else if (o_.bumpless) {

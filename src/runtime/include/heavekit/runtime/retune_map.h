@@ -43,6 +43,10 @@ struct RetuneMapOptions {
 struct RetuneMap {
   double m[filter_state_count][filter_state_count] = {};
   bool valid = false;  // false: the map is the identity (a factorization failed; nothing changes)
+  // R = C_nn − M C_on (C_nn the new states' covariance, with their rest and the bias): the new
+  // states' error after the map, under the same sea; by state index, 0 for states not in use.
+  // What retune_transient_rms starts the new design's free response from.
+  double residual[filter_state_count][filter_state_count] = {};
 };
 
 namespace detail {
@@ -94,6 +98,7 @@ RetuneMap sea_retune_map(const FilterDesign<T>& from, const FilterDesign<T>& to,
   }
   const T scale = amplitude_m * amplitude_m / T(2) / (total * wp);  // heave variance Ap²/2
   T a[filter_state_count][filter_state_count] = {}, cross[filter_state_count][filter_state_count] = {};  // C_oo (lower), C_no
+  T nn[filter_state_count][filter_state_count] = {};  // C_nn
   r = first;
   for (int k = 0; k < points; ++k, r *= ratio) {
     const T w = wp * r;
@@ -109,15 +114,23 @@ RetuneMap sea_retune_map(const FilterDesign<T>& from, const FilterDesign<T>& to,
         cross[i][j] += variance * (ni.real() * oj.real() + ni.imag() * oj.imag());
       }
     }
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const std::complex<T> ni = new_states[in_use[i]], nj = new_states[in_use[j]];
+        nn[i][j] += variance * (ni.real() * nj.real() + ni.imag() * nj.imag());
+      }
   }
   for (int i = 0; i < n; ++i) {  // the rest, kept as it is; a state only the new design has starts from its own
     const T rest = a[i][i] > T(0) ? T(o.rest_fraction) * a[i][i] : T(1);
-    a[i][i] += rest, cross[i][i] += rest;
+    a[i][i] += rest, cross[i][i] += rest, nn[i][i] += rest;
   }
   if (in_use[0] == 0) {  // a constant bias: l in both designs
     const T bias = bias_sd_m_s2 * bias_sd_m_s2;
-    a[0][0] += bias, cross[0][0] += bias;
+    a[0][0] += bias, cross[0][0] += bias, nn[0][0] += bias;
   }
+  T cross_raw[filter_state_count][filter_state_count];  // C_no as it is
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k) cross_raw[i][k] = cross[i][k];
   T d[filter_state_count];  // normalized by the diagonal: a unit diagonal to factorize
   for (int i = 0; i < n; ++i) {
     if (!(a[i][i] > T(0)) || !std::isfinite(a[i][i])) return map;
@@ -130,6 +143,7 @@ RetuneMap sea_retune_map(const FilterDesign<T>& from, const FilterDesign<T>& to,
     }
   if (!cholesky_lower_in_place(a, n)) return map;
   for (int i = 0; i < filter_state_count; ++i) map.m[i][i] = 1.0;  // the states not in use
+  double mrow[filter_state_count][filter_state_count] = {};  // M in in-use indices
   for (int row = 0; row < n; ++row) {  // M's row: Ĉ_oo mᵀ = (Ĉ_no's row)ᵀ, then back to the old states' units
     T z[filter_state_count], x[filter_state_count];
     for (int k = 0; k < n; ++k) {
@@ -146,10 +160,81 @@ RetuneMap sea_retune_map(const FilterDesign<T>& from, const FilterDesign<T>& to,
       const double v = double(x[k]) / double(d[k]);
       if (!std::isfinite(v)) return RetuneMap{};
       map.m[in_use[row]][in_use[k]] = v;
+      mrow[row][k] = v;
     }
   }
+  // R = C_nn − M C_on: what the old states cannot tell of the new design's.
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      double e = double(nn[i][j]);
+      for (int k = 0; k < n; ++k) e -= mrow[i][k] * double(cross_raw[j][k]);
+      map.residual[in_use[i]][in_use[j]] = e;
+    }
   map.valid = true;
   return map;
+}
+
+// The transient a map starts, as the map's own covariances predict it: the new design's free
+// response from the states' error after the map (RetuneMap::residual, R), its mean square
+// over a window ∑ W_ij R_ij, W the Gramian of the heave's response to unit states over that
+// window. Computed at a coarse step, ωp·step = ½ (a twelfth of the sea's period; the transient
+// lives in the slow modes, below ωp), the designs' states run in lockstep from unit states
+// with no input: up to 11 filters and one 11 × 11 Gramian, no storage of responses. On an M4F
+// a block is 11 × 120 filter steps at ωp = 1 rad/s (at 0.25 s for every sea it was 0.58 M
+// instructions at the worst sample, measured).
+// Into rms_m[b] the RMS over the b-th block_s window from the map, up to the first at or below
+// stop_below_m (the later ones then hold that value); false when the map or the coarse
+// coefficients are not valid.
+//
+// Why: a re-design into some of the higher order's tables at high σn² (three critically damped
+// pole pairs at 0.03 rad/s and a notch beside them) starts a transient the map cannot avoid,
+// its slow states being what the old design never held: on a 22-s swell at σn² 1e-4 the start's
+// re-design at 128 s left 5.9 m in the output. Predicted here: 2.1 m RMS over the first minute,
+// 1.0 m over 300 s, where five such maps 100 s apart left 0.56 m; pole-zero's there, and either
+// family's on a 20-s swell at σn² 1e-6, predicted 0.016-0.046 m over 300 s and left 0.013-0.046 m
+// (measured, tests/retune_map_test.cpp).
+template <class T, int Blocks>
+bool retune_transient_rms(const RetuneMap& map, const FilterDesign<T>& to, T omega_p_rad_s, T block_s, double stop_below_m,
+                          double (&rms_m)[Blocks]) noexcept {
+  constexpr int ns = filter_state_count;
+  for (double& v : rms_m) v = HUGE_VAL;
+  if (!map.valid || !(omega_p_rad_s > T(0)) || !(block_s > T(0))) return false;
+  const T step_s = std::fmin(T(2), T(0.5) / omega_p_rad_s);
+  const FilterCoefficients<T> c = make_coefficients(to, step_s, omega_p_rad_s);
+  if (!c.valid) return false;
+  int used[ns], count = 0;  // the states the residual reaches
+  for (int i = 0; i < ns; ++i) {
+    bool any = false;
+    for (int j = 0; j < ns; ++j) any = any || map.residual[i][j] != 0.0;
+    if (any) used[count++] = i;
+  }
+  DiscreteHeaveFilter<T> f[ns];
+  for (int q = 0; q < count; ++q) {
+    f[q].step(c, T(0));
+    T s0[ns] = {};
+    s0[used[q]] = T(1);
+    f[q].write_states(s0, c);
+  }
+  const int per_block = int(block_s / step_s) > 0 ? int(block_s / step_s) : 1;
+  for (int b = 0; b < Blocks; ++b) {
+    T w[ns][ns] = {};  // in T: on a single-precision controller, no software double per step
+    for (int k = 0; k < per_block; ++k) {
+      T h[ns];
+      for (int q = 0; q < count; ++q) h[q] = f[q].step(c, T(0)).heave_m;
+      for (int q = 0; q < count; ++q)
+        for (int r = 0; r <= q; ++r) w[q][r] += h[q] * h[r];
+    }
+    double ms = 0.0;
+    for (int q = 0; q < count; ++q)
+      for (int r = 0; r < count; ++r) ms += double(q >= r ? w[q][r] : w[r][q]) * map.residual[used[q]][used[r]];
+    rms_m[b] = std::sqrt(std::fmax(ms / double(per_block), 0.0));
+    if (!std::isfinite(rms_m[b])) return false;
+    if (rms_m[b] <= stop_below_m) {
+      for (int later = b + 1; later < Blocks; ++later) rms_m[later] = rms_m[b];
+      break;
+    }
+  }
+  return true;
 }
 
 // s ← M s, then the input memories for c: the filter runs on as if it had had the new design.
