@@ -188,8 +188,8 @@ class HeaveObserver {
       consecutive_ = 0;
     }
     const T innovation = advance(good ? u : T(0), good, samples_);
-    if constexpr (PowerOnModels > 1)
-      if (bank_running_) bank_.step(double(u), good, true);
+    if constexpr (PowerOnModels > 1)  // the default model is the observer's own until the first fit
+      if (bank_.running()) bank_.step_others(double(u), good, true);
     if (good) watch_innovations(innovation);
     if (good) {
       const BiasStepDetection<T> d = detector_.add(u);
@@ -577,7 +577,7 @@ class HeaveObserver {
   // fit's ωp chooses among them, as the highpass families' bank does (power_on_bank.h).
   void start_bank() noexcept {
     if constexpr (PowerOnModels > 1) {
-      bank_running_ = false;
+      bank_.stop();
       if (!o_.adapt || !(o_.power_on_model_spread > T(1))) return;
       PowerOnOptions p;
       p.sample_rate_hz = double(o_.sample_rate_hz), p.sigma2 = double(o_.sigma2);
@@ -586,20 +586,16 @@ class HeaveObserver {
       p.bias_prior_m_s2 = double(o_.bias_prior_m_s2), p.bias_walk_m2_s5 = design_options_.bias_walk_m2_s5;
       bank_.configure(p, double(o_.power_on_model_spread));
       bank_.start();
-      bank_running_ = true;
     }
   }
   void stop_bank() noexcept {
-    if constexpr (PowerOnModels > 1) {
-      if (bank_running_) bank_.stop();
-      bank_running_ = false;
-    }
+    if constexpr (PowerOnModels > 1) bank_.stop();
   }
   // For the first fitted model, the bank's model nearest its ωp, unless that is the default's
   // (the observer's own) or has stopped; null: the observer's own state.
   const PowerOnEstimate* first_fit_source(double omega_p) const noexcept {
     if constexpr (PowerOnModels > 1) {
-      if (!bank_running_ || measured_model_) return nullptr;
+      if (!bank_.running() || measured_model_) return nullptr;
       const std::size_t k = bank_.nearest_model(omega_p);
       if (k >= PowerOnModels || k == PowerOnBank<PowerOnModels>::default_model || !bank_.model(k).running()) return nullptr;
       return &bank_.model(k);
@@ -661,7 +657,6 @@ class HeaveObserver {
   double fit_error_ = HUGE_VAL, adopted_misfit_ = HUGE_VAL;
   double designed_omega_p_ = 0.63, designed_amplitude_ = 1.0;
   std::conditional_t<(PowerOnModels > 1), PowerOnBank<PowerOnModels>, NoBank> bank_;
-  bool bank_running_ = false;
 };
 
 }  // namespace heavekit::runtime

@@ -67,6 +67,12 @@ class PowerOnBank {
   }
   const PowerOnEstimate& model(std::size_t k) const noexcept { return models_[k]; }
   static constexpr std::size_t default_model = middle;
+  // Every model but the default sea's, for a caller that runs that one itself (HeaveObserver).
+  void step_others(double u, bool good, bool hold = false) noexcept {
+    if (models_used_ == 1) return;
+    for (std::size_t k = 0; k < K; ++k)
+      if (k != middle) models_[k].step(u, good, hold);
+  }
 
   // The sea's estimate: the output moves to the model nearest its ωp in ratio, a model above
   // it counted as three times as far. A model of a faster sea errs more on a slow one than

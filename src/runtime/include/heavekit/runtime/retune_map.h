@@ -109,16 +109,12 @@ RetuneMap sea_retune_map(const FilterDesign<T>& from, const FilterDesign<T>& to,
     for (int i = 0; i < n; ++i) {
       const std::complex<T> oi = old_states[in_use[i]], ni = new_states[in_use[i]];
       for (int j = 0; j < n; ++j) {
-        const std::complex<T> oj = old_states[in_use[j]];
+        const std::complex<T> oj = old_states[in_use[j]], nj = new_states[in_use[j]];
         if (j <= i) a[i][j] += variance * (oi.real() * oj.real() + oi.imag() * oj.imag());
         cross[i][j] += variance * (ni.real() * oj.real() + ni.imag() * oj.imag());
-      }
-    }
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) {
-        const std::complex<T> ni = new_states[in_use[i]], nj = new_states[in_use[j]];
         nn[i][j] += variance * (ni.real() * nj.real() + ni.imag() * nj.imag());
       }
+    }
   }
   for (int i = 0; i < n; ++i) {  // the rest, kept as it is; a state only the new design has starts from its own
     const T rest = a[i][i] > T(0) ? T(o.rest_fraction) * a[i][i] : T(1);
@@ -143,7 +139,6 @@ RetuneMap sea_retune_map(const FilterDesign<T>& from, const FilterDesign<T>& to,
     }
   if (!cholesky_lower_in_place(a, n)) return map;
   for (int i = 0; i < filter_state_count; ++i) map.m[i][i] = 1.0;  // the states not in use
-  double mrow[filter_state_count][filter_state_count] = {};  // M in in-use indices
   for (int row = 0; row < n; ++row) {  // M's row: Ĉ_oo mᵀ = (Ĉ_no's row)ᵀ, then back to the old states' units
     T z[filter_state_count], x[filter_state_count];
     for (int k = 0; k < n; ++k) {
@@ -160,14 +155,13 @@ RetuneMap sea_retune_map(const FilterDesign<T>& from, const FilterDesign<T>& to,
       const double v = double(x[k]) / double(d[k]);
       if (!std::isfinite(v)) return RetuneMap{};
       map.m[in_use[row]][in_use[k]] = v;
-      mrow[row][k] = v;
     }
   }
   // R = C_nn − M C_on: what the old states cannot tell of the new design's.
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       double e = double(nn[i][j]);
-      for (int k = 0; k < n; ++k) e -= mrow[i][k] * double(cross_raw[j][k]);
+      for (int k = 0; k < n; ++k) e -= map.m[in_use[i]][in_use[k]] * double(cross_raw[j][k]);
       map.residual[in_use[i]][in_use[j]] = e;
     }
   map.valid = true;
